@@ -1,0 +1,1 @@
+# default affine-invariant Newton

@@ -1,0 +1,1 @@
+# costate_symbolic: model file -> GiNaC -> generated C++ (filled in by the generator work)
