@@ -59,6 +59,8 @@ typedef struct costate_boundary_point {
   const double* yN;  /* 2n at z_f */
   const double* rho; /* r boundary parameters */
   const double* c;   /* n_constants */
+  const double* d0;  /* n_data values at z_i (A(x) and endpoint costs may use data) */
+  const double* dN;  /* n_data values at z_f */
 } costate_boundary_point;
 
 typedef int32_t (*costate_point_fn)(const costate_point* p, double* out);
