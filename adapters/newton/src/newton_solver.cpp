@@ -1,0 +1,776 @@
+#include "costate/newton/newton_solver.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <exception>
+#include <limits>
+#include <ostream>
+#include <sstream>
+
+namespace costate {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+bool EqualsIgnoringCase(const std::string& a, const char* b) {
+  size_t i = 0;
+  for (; i < a.size() && b[i] != '\0'; ++i) {
+    if (std::tolower(static_cast<unsigned char>(a[i])) != std::tolower(static_cast<unsigned char>(b[i])))
+      return false;
+  }
+  return i == a.size() && b[i] == '\0';
+}
+
+using Clock = std::chrono::steady_clock;
+double SecondsSince(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+// Adds the time spent in its scope to *accumulator.
+class ScopedTimer {
+ public:
+  explicit ScopedTimer(double* accumulator) : accumulator_(accumulator), start_(Clock::now()) {}
+  ~ScopedTimer() { *accumulator_ += SecondsSince(start_); }
+
+ private:
+  double* accumulator_;
+  Clock::time_point start_;
+};
+
+// ||v|| = sqrt(mean((v_i / w_i)^2)), method.md section 6.
+double ScaledNorm(const std::vector<double>& v, const std::vector<double>& w) {
+  if (v.empty()) return 0.0;
+  double sum = 0.0;
+  for (size_t i = 0; i < v.size(); ++i) {
+    const double r = v[i] / w[i];
+    sum += r * r;
+  }
+  return std::sqrt(sum / static_cast<double>(v.size()));
+}
+
+// ||a - alpha b||
+double ScaledNormOfDifference(const std::vector<double>& a, double alpha, const std::vector<double>& b,
+                              const std::vector<double>& w) {
+  if (a.empty()) return 0.0;
+  double sum = 0.0;
+  for (size_t i = 0; i < a.size(); ++i) {
+    const double r = (a[i] - alpha * b[i]) / w[i];
+    sum += r * r;
+  }
+  return std::sqrt(sum / static_cast<double>(a.size()));
+}
+
+bool AllFinite(const std::vector<double>& v) {
+  for (double x : v) {
+    if (!std::isfinite(x)) return false;
+  }
+  return true;
+}
+
+std::string FormatDouble(double x) {
+  std::ostringstream out;
+  out << x;
+  return out.str();
+}
+
+// Names from the system, shielded: a naming callback must not turn a report into a crash.
+std::string SafeUnknownName(const NonlinearSystem& system, int i) {
+  try {
+    return system.UnknownName(i);
+  } catch (...) {
+    return "unknown " + std::to_string(i);
+  }
+}
+std::string SafeEquationName(const NonlinearSystem& system, int i) {
+  try {
+    return system.EquationName(i);
+  } catch (...) {
+    return "equation " + std::to_string(i);
+  }
+}
+
+enum class Evaluation { kOk, kRecoverable, kFatal };
+
+// F(z) into f. Non-finite values the system did not flag count as recoverable failures and are named.
+Evaluation EvaluateResidual(NonlinearSystem& system, const std::vector<double>& z, std::vector<double>* f,
+                            std::string* message) {
+  EvalStatus status;
+  try {
+    status = system.Residual(z.data(), f->data());
+  } catch (const std::exception& e) {
+    *message = std::string("NonlinearSystem::Residual threw: ") + e.what();
+    return Evaluation::kFatal;
+  } catch (...) {
+    *message = "NonlinearSystem::Residual threw an unknown exception";
+    return Evaluation::kFatal;
+  }
+  if (status.code < 0) {
+    *message = status.message.empty() ? "residual evaluation failed (code " + std::to_string(status.code) + ")"
+                                      : status.message;
+    return Evaluation::kFatal;
+  }
+  if (status.code > 0) {
+    *message = status.message.empty() ? "residual evaluation failed (code " + std::to_string(status.code) + ")"
+                                      : status.message;
+    return Evaluation::kRecoverable;
+  }
+  for (size_t i = 0; i < f->size(); ++i) {
+    if (!std::isfinite((*f)[i])) {
+      *message = "residual of " + SafeEquationName(system, static_cast<int>(i)) + " (row " +
+                 std::to_string(i) + ") is " + FormatDouble((*f)[i]);
+      return Evaluation::kRecoverable;
+    }
+  }
+  return Evaluation::kOk;
+}
+
+Evaluation EvaluateJacobian(NonlinearSystem& system, const SparsePattern& pattern,
+                            const std::vector<double>& z, std::vector<double>* values, std::string* message) {
+  EvalStatus status;
+  try {
+    status = system.Jacobian(z.data(), values->data());
+  } catch (const std::exception& e) {
+    *message = std::string("NonlinearSystem::Jacobian threw: ") + e.what();
+    return Evaluation::kFatal;
+  } catch (...) {
+    *message = "NonlinearSystem::Jacobian threw an unknown exception";
+    return Evaluation::kFatal;
+  }
+  if (status.code != 0) {
+    *message = status.message.empty() ? "Jacobian evaluation failed (code " + std::to_string(status.code) + ")"
+                                      : status.message;
+    return status.code < 0 ? Evaluation::kFatal : Evaluation::kRecoverable;
+  }
+  for (int j = 0; j < pattern.cols; ++j) {
+    for (int p = pattern.col_ptr[j]; p < pattern.col_ptr[j + 1]; ++p) {
+      if (!std::isfinite((*values)[p])) {
+        const int i = pattern.row_index[p];
+        *message = "Jacobian entry d(" + SafeEquationName(system, i) + ")/d(" + SafeUnknownName(system, j) +
+                   ") is " + FormatDouble((*values)[p]);
+        return Evaluation::kRecoverable;
+      }
+    }
+  }
+  return Evaluation::kOk;
+}
+
+// max_i |F_i| / max_j (|J_ij| w_j): see NewtonSummary::final_scaled_residual.
+double ScaledResidual(const std::vector<double>& f, const std::vector<double>& row_scale) {
+  double worst = 0.0;
+  for (size_t i = 0; i < f.size(); ++i) {
+    const double s = row_scale[i] > 0.0 ? row_scale[i] : 1.0;
+    worst = std::max(worst, std::fabs(f[i]) / s);
+  }
+  return worst;
+}
+
+void ComputeRowScale(const SparsePattern& pattern, const std::vector<double>& values,
+                     const std::vector<double>& w, std::vector<double>* row_scale) {
+  std::fill(row_scale->begin(), row_scale->end(), 0.0);
+  for (int j = 0; j < pattern.cols; ++j) {
+    for (int p = pattern.col_ptr[j]; p < pattern.col_ptr[j + 1]; ++p) {
+      double& s = (*row_scale)[pattern.row_index[p]];
+      s = std::max(s, std::fabs(values[p]) * w[j]);
+    }
+  }
+}
+
+bool SamePattern(const SparsePattern& a, const SparsePattern& b) {
+  return a.rows == b.rows && a.cols == b.cols && a.col_ptr == b.col_ptr && a.row_index == b.row_index;
+}
+
+void PrintHeader(std::ostream& out) {
+  out << "iter    residual  correction  simplified    damping  contraction  trials     time[s]\n";
+}
+
+void PrintRow(std::ostream& out, const NewtonIterationRecord& r) {
+  char line[160];
+  std::snprintf(line, sizeof line, "%4d  %10.3e  %10.3e  %10.3e  %9.3e  %11.3e  %6d  %10.3e\n", r.iteration,
+                r.scaled_residual, r.correction, r.simplified_correction, r.damping, r.contraction, r.trials,
+                r.time);
+  out << line;
+}
+
+void PrintTrial(std::ostream& out, double lambda, double theta, double mu_prime, double bound,
+                const char* verdict) {
+  char line[160];
+  std::snprintf(line, sizeof line, "      trial lambda %9.3e  theta %10.3e  bound %10.3e  mu' %10.3e  %s\n",
+                lambda, theta, bound, mu_prime, verdict);
+  out << line;
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------
+// Enums
+
+const char* ToString(NewtonStatus status) {
+  switch (status) {
+#define COSTATE_X(name, meaning) \
+  case NewtonStatus::k##name:    \
+    return #name;
+    COSTATE_NEWTON_STATUS_LIST(COSTATE_X)
+#undef COSTATE_X
+  }
+  return "Unknown";
+}
+
+const char* Describe(NewtonStatus status) {
+  switch (status) {
+#define COSTATE_X(name, meaning) \
+  case NewtonStatus::k##name:    \
+    return meaning;
+    COSTATE_NEWTON_STATUS_LIST(COSTATE_X)
+#undef COSTATE_X
+  }
+  return "unknown status";
+}
+
+bool FromString(const std::string& name, NewtonStatus* status) {
+#define COSTATE_X(value, meaning)        \
+  if (EqualsIgnoringCase(name, #value)) { \
+    *status = NewtonStatus::k##value;    \
+    return true;                         \
+  }
+  COSTATE_NEWTON_STATUS_LIST(COSTATE_X)
+#undef COSTATE_X
+  return false;
+}
+
+const char* ToString(RelaxationMeasure measure) {
+  switch (measure) {
+    case RelaxationMeasure::kScaledResidual: return "ScaledResidual";
+    case RelaxationMeasure::kScaledCorrection: return "ScaledCorrection";
+  }
+  return "Unknown";
+}
+
+bool FromString(const std::string& name, RelaxationMeasure* measure) {
+  for (RelaxationMeasure m : {RelaxationMeasure::kScaledResidual, RelaxationMeasure::kScaledCorrection}) {
+    if (EqualsIgnoringCase(name, ToString(m))) {
+      *measure = m;
+      return true;
+    }
+  }
+  return false;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Options
+
+bool NewtonOptions::IsValid(std::string* why) const {
+  std::ostringstream out;
+  if (!(tolerance > 0.0) || !std::isfinite(tolerance)) {
+    out << "NewtonOptions::tolerance must be positive, got " << tolerance;
+  } else if (max_iterations < 1) {
+    out << "NewtonOptions::max_iterations must be at least 1, got " << max_iterations;
+  } else if (!(lambda_min > 0.0 && lambda_min <= 1.0)) {
+    out << "NewtonOptions::lambda_min must be in (0, 1], got " << lambda_min;
+  } else if (!(initial_damping >= lambda_min && initial_damping <= 1.0)) {
+    out << "NewtonOptions::initial_damping must be in [lambda_min, 1], got " << initial_damping;
+  } else if (!(relaxed_acceptance >= 1.0) || !std::isfinite(relaxed_acceptance)) {
+    out << "NewtonOptions::relaxed_acceptance must be at least 1, got " << relaxed_acceptance;
+  } else if (!(large_residual_threshold >= 0.0)) {
+    out << "NewtonOptions::large_residual_threshold must be non-negative, got " << large_residual_threshold;
+  } else if (print_level < 0 || print_level > 2) {
+    out << "NewtonOptions::print_level must be 0, 1 or 2, got " << print_level;
+  } else {
+    std::string inner;
+    if (linear_solver_options.IsValid(&inner)) return true;
+    out << inner;
+  }
+  if (why) *why = out.str();
+  return false;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Summary
+
+std::string NewtonSummary::BriefReport() const {
+  char line[256];
+  std::snprintf(line, sizeof line,
+                "Newton: %s after %d iterations (%d Jacobians, %d residuals), correction %.3e, "
+                "residual %.3e, %.3g s",
+                ToString(status), iterations, jacobian_evaluations, residual_evaluations,
+                final_scaled_correction, final_scaled_residual, timings.total);
+  std::string brief(line);
+  if (status != NewtonStatus::kConverged && !message.empty()) brief += ": " + message;
+  return brief;
+}
+
+std::string NewtonSummary::FullReport() const {
+  std::ostringstream out;
+  char line[256];
+  out << "costate affine-invariant Newton (method.md section 6)\n";
+  std::snprintf(line, sizeof line, "  unknowns %d, Jacobian entries %d, linear solver %s\n", size, nnz,
+                linear_solver.c_str());
+  out << line;
+  std::snprintf(line, sizeof line, "  status %s: %s\n", ToString(status), Describe(status));
+  out << line;
+  if (!message.empty()) out << "  message: " << message << "\n";
+  std::snprintf(line, sizeof line,
+                "  iterations %d, Jacobian evaluations %d, residual evaluations %d, rejected trials %d, "
+                "larger-step retries %d\n",
+                iterations, jacobian_evaluations, residual_evaluations, rejected_trials, larger_step_retries);
+  out << line;
+  std::snprintf(line, sizeof line, "  scaled residual %.3e -> %.3e, final scaled correction %.3e\n",
+                initial_scaled_residual, final_scaled_residual, final_scaled_correction);
+  out << line;
+  std::snprintf(line, sizeof line,
+                "  time %.3g s: evaluation %.3g, analysis %.3g, factorisation %.3g, solve %.3g\n", timings.total,
+                timings.evaluation, timings.analysis, timings.factorisation, timings.solve);
+  out << line;
+  const LinearSolverStatistics& ls = linear_solver_statistics;
+  std::snprintf(line, sizeof line,
+                "  linear solver: %d analyses, %d full factorisations, %d refactorisations, %d fallbacks, "
+                "%d solves, last rcond %.3e\n",
+                ls.analyses, ls.factorisations, ls.refactorisations, ls.refactor_fallbacks, ls.solves,
+                ls.last_rcond);
+  out << line;
+  if (!history.empty()) {
+    PrintHeader(out);
+    for (const NewtonIterationRecord& r : history) PrintRow(out, r);
+  }
+  return out.str();
+}
+
+// ---------------------------------------------------------------------------------------------
+// Solver
+
+NewtonSolver::NewtonSolver(const NewtonOptions& options) : options_(options) {}
+
+NewtonSolver::NewtonSolver(const NewtonOptions& options, std::unique_ptr<LinearSolver> linear_solver)
+    : options_(options), linear_solver_(std::move(linear_solver)), linear_solver_given_(linear_solver_ != nullptr) {}
+
+NewtonSolver::~NewtonSolver() = default;
+
+void NewtonSolver::set_options(const NewtonOptions& options) {
+  const bool rebuild = !linear_solver_given_ && (options.linear_solver != options_.linear_solver);
+  // Pivoting options are read when the solver is built: rebuild on any change of them as well.
+  const LinearSolverOptions& a = options.linear_solver_options;
+  const LinearSolverOptions& b = options_.linear_solver_options;
+  const bool changed = a.reuse_pivot_order != b.reuse_pivot_order ||
+                       a.refactor_quality_ratio != b.refactor_quality_ratio ||
+                       a.pivot_tolerance != b.pivot_tolerance || a.singular_rcond != b.singular_rcond;
+  options_ = options;
+  if (!linear_solver_given_ && (rebuild || changed)) {
+    linear_solver_.reset();
+    analysed_ = false;
+  }
+}
+
+NewtonSummary NewtonSolver::Solve(NonlinearSystem& system, std::vector<double>* z) {
+  if (z->empty()) z->assign(static_cast<size_t>(std::max(0, system.Size())), 0.0);
+  if (static_cast<int>(z->size()) != system.Size()) {
+    NewtonSummary summary;
+    summary.status = NewtonStatus::kInvalidInput;
+    summary.message = "start vector has " + std::to_string(z->size()) + " entries, the system " +
+                      std::to_string(system.Size()) + " unknowns";
+    return summary;
+  }
+  return Solve(system, z->data());
+}
+
+NewtonSummary NewtonSolver::Solve(NonlinearSystem& system, double* z_out) {
+  const Clock::time_point start = Clock::now();
+  const NewtonOptions& opt = options_;
+  NewtonSummary summary;
+  summary.initial_scaled_residual = kNaN;
+  summary.final_scaled_residual = kNaN;
+  summary.final_scaled_correction = kNaN;
+  std::ostream* log = opt.print_level > 0 ? opt.log : nullptr;
+
+  LinearSolverStatistics statistics_before;
+  auto finish = [&](NewtonStatus status, std::string message) -> NewtonSummary& {
+    summary.status = status;
+    summary.message = std::move(message);
+    if (linear_solver_) {
+      const LinearSolverStatistics& now = linear_solver_->statistics();
+      LinearSolverStatistics& s = summary.linear_solver_statistics;
+      s.analyses = now.analyses - statistics_before.analyses;
+      s.factorisations = now.factorisations - statistics_before.factorisations;
+      s.refactorisations = now.refactorisations - statistics_before.refactorisations;
+      s.refactor_fallbacks = now.refactor_fallbacks - statistics_before.refactor_fallbacks;
+      s.solves = now.solves - statistics_before.solves;
+      s.last_rcond = now.last_rcond;
+    }
+    summary.timings.total = SecondsSince(start);
+    if (log) *log << summary.BriefReport() << "\n";
+    return summary;
+  };
+
+  // ---- Setup: everything that can be wrong before the first iteration is kInvalidInput.
+  std::string why;
+  if (!opt.IsValid(&why)) return finish(NewtonStatus::kInvalidInput, why);
+  const int n = system.Size();
+  const SparsePattern& pattern = system.JacobianPattern();
+  summary.size = n;
+  summary.nnz = pattern.nnz();
+  if (n < 0 || pattern.rows != n || pattern.cols != n) {
+    return finish(NewtonStatus::kInvalidInput, "Jacobian pattern is " + std::to_string(pattern.rows) + " x " +
+                                                   std::to_string(pattern.cols) + " for " + std::to_string(n) +
+                                                   " unknowns");
+  }
+  if (!CheckSquarePattern(pattern, &why)) return finish(NewtonStatus::kInvalidInput, "Jacobian " + why);
+
+  std::vector<double> threshold(n, 0.0);
+  system.ScalingThresholds(threshold.data());
+  for (int i = 0; i < n; ++i) {
+    if (!(threshold[i] > 0.0) || !std::isfinite(threshold[i])) {
+      return finish(NewtonStatus::kInvalidInput, "scaling threshold of " + SafeUnknownName(system, i) +
+                                                     " must be positive and finite, got " +
+                                                     FormatDouble(threshold[i]));
+    }
+  }
+  std::vector<double> z(z_out, z_out + n);
+  for (int i = 0; i < n; ++i) {
+    if (!std::isfinite(z[i])) {
+      return finish(NewtonStatus::kInvalidInput,
+                    "start value of " + SafeUnknownName(system, i) + " is " + FormatDouble(z[i]));
+    }
+  }
+
+  if (!linear_solver_) {
+    linear_solver_ = MakeLinearSolver(opt.linear_solver, opt.linear_solver_options);
+    analysed_ = false;
+  }
+  summary.linear_solver = linear_solver_->Name();
+  statistics_before = linear_solver_->statistics();
+  if (!analysed_ || !SamePattern(analysed_pattern_, pattern)) {
+    ScopedTimer timer(&summary.timings.analysis);
+    analysed_ = false;
+    if (linear_solver_->Analyse(pattern) != LinearSolverStatus::kOk) {
+      return finish(NewtonStatus::kLinearSolverFailed, "analysis of the Jacobian pattern failed: " +
+                                                           linear_solver_->message());
+    }
+    analysed_pattern_ = pattern;
+    analysed_ = true;
+  }
+
+  // ---- Start point.
+  std::vector<double> f(n), f_trial(n), values(pattern.nnz()), row_scale(n, 0.0);
+  std::vector<double> weight(n), dz(n), dzbar(n), z_trial(n), z_previous(z);
+  std::vector<double> dz_previous(n), dzbar_previous(n);
+  // The accepted trial of an iteration is kept aside while a larger step is retried.
+  std::vector<double> z_saved(n), f_saved(n), dzbar_saved(n);
+  std::string message;
+  Evaluation evaluation;
+  {
+    ScopedTimer timer(&summary.timings.evaluation);
+    evaluation = EvaluateResidual(system, z, &f, &message);
+    ++summary.residual_evaluations;
+  }
+  if (evaluation == Evaluation::kRecoverable) {
+    return finish(NewtonStatus::kNonFiniteResidual, "residual at the start point: " + message);
+  }
+  if (evaluation == Evaluation::kFatal) {
+    return finish(NewtonStatus::kEvaluationFailed, "residual at the start point: " + message);
+  }
+  if (opt.record_iterates) summary.iterates.push_back(z);
+  if (log) PrintHeader(*log);
+
+  bool have_previous = false;
+  double lambda_previous = 1.0;
+  auto write_back = [&]() { std::copy(z.begin(), z.end(), z_out); };
+
+  // Solves J_k x = -rhs into x (copying rhs). False with a message on failure.
+  auto solve_correction = [&](const std::vector<double>& rhs, std::vector<double>* x) -> bool {
+    ScopedTimer timer(&summary.timings.solve);
+    for (int i = 0; i < n; ++i) (*x)[i] = -rhs[i];
+    return linear_solver_->Solve(x->data()) == LinearSolverStatus::kOk;
+  };
+
+  for (int k = 0; k < opt.max_iterations; ++k) {
+    NewtonIterationRecord record;
+    record.iteration = k;
+
+    // Scaling weights w_i = max(threshold_i, (|z_i^k| + |z_i^{k-1}|) / 2): the norm follows the size
+    // of the unknowns, so "1e-10" is relative wherever an unknown is above its threshold.
+    for (int i = 0; i < n; ++i) {
+      weight[i] = std::max(threshold[i], 0.5 * (std::fabs(z[i]) + std::fabs(z_previous[i])));
+    }
+
+    // ---- Jacobian J_k, factorised once for the Newton and all simplified corrections.
+    {
+      ScopedTimer timer(&summary.timings.evaluation);
+      evaluation = EvaluateJacobian(system, pattern, z, &values, &message);
+      ++summary.jacobian_evaluations;
+    }
+    if (evaluation != Evaluation::kOk) {
+      write_back();
+      return finish(NewtonStatus::kEvaluationFailed,
+                    "Jacobian at iteration " + std::to_string(k) + ": " + message);
+    }
+    LinearSolverStatus factor_status;
+    {
+      ScopedTimer timer(&summary.timings.factorisation);
+      factor_status = linear_solver_->Factorise(values.data());
+    }
+    if (factor_status == LinearSolverStatus::kSingular) {
+      write_back();
+      const int column = linear_solver_->singular_column();
+      std::string what = column >= 0 && column < n
+                             ? "no pivot for " + SafeUnknownName(system, column) + " (column " +
+                                   std::to_string(column) + ")"
+                             : linear_solver_->message();
+      return finish(NewtonStatus::kSingularJacobian,
+                    "Jacobian is singular at iteration " + std::to_string(k) + ": " + what);
+    }
+    if (factor_status != LinearSolverStatus::kOk) {
+      write_back();
+      return finish(NewtonStatus::kLinearSolverFailed,
+                    "factorisation at iteration " + std::to_string(k) + ": " + linear_solver_->message());
+    }
+    ComputeRowScale(pattern, values, weight, &row_scale);
+    record.scaled_residual = ScaledResidual(f, row_scale);
+    if (k == 0) summary.initial_scaled_residual = record.scaled_residual;
+    summary.final_scaled_residual = record.scaled_residual;
+
+    // ---- Step 1: Newton correction dZ = -J_k^{-1} F(Z^k).
+    if (!solve_correction(f, &dz)) {
+      write_back();
+      return finish(NewtonStatus::kLinearSolverFailed,
+                    "solve at iteration " + std::to_string(k) + ": " + linear_solver_->message());
+    }
+    if (!AllFinite(dz)) {
+      // Only a (numerically) singular matrix produces this from finite data.
+      write_back();
+      return finish(NewtonStatus::kSingularJacobian, "Newton correction at iteration " + std::to_string(k) +
+                                                         " is not finite (Jacobian numerically singular, rcond " +
+                                                         FormatDouble(linear_solver_->statistics().last_rcond) +
+                                                         ")");
+    }
+    const double norm_dz = ScaledNorm(dz, weight);
+    record.correction = norm_dz;
+    summary.final_scaled_correction = norm_dz;
+
+    // Converged at the start of the iteration: Z^k + dZ is within the tolerance.
+    if (norm_dz <= opt.tolerance) {
+      for (int i = 0; i < n; ++i) z_trial[i] = z[i] + dz[i];
+      {
+        ScopedTimer timer(&summary.timings.evaluation);
+        evaluation = EvaluateResidual(system, z_trial, &f_trial, &message);
+        ++summary.residual_evaluations;
+      }
+      if (evaluation == Evaluation::kOk) {
+        z.swap(z_trial);
+        f.swap(f_trial);
+        summary.final_scaled_residual = ScaledResidual(f, row_scale);
+        ++summary.iterations;
+      }
+      record.damping = 1.0;
+      record.predicted_damping = 1.0;
+      record.simplified_correction = kNaN;
+      record.corrected_damping = kNaN;
+      record.contraction = kNaN;
+      record.trials = 0;
+      record.time = SecondsSince(start);
+      summary.history.push_back(record);
+      if (opt.record_iterates) summary.iterates.push_back(z);
+      if (log) PrintRow(*log, record);
+      write_back();
+      return finish(NewtonStatus::kConverged, "");
+    }
+
+    // ---- Step 2: predicted damping from the previous step (Deuflhard's a-priori estimate).
+    double lambda = opt.initial_damping;
+    if (have_previous) {
+      const double numerator = ScaledNorm(dz_previous, weight) * ScaledNorm(dzbar_previous, weight);
+      const double denominator = ScaledNormOfDifference(dzbar_previous, 1.0, dz, weight) * norm_dz;
+      const double mu = denominator > 0.0 ? numerator / denominator * lambda_previous : kInf;
+      lambda = std::min(1.0, mu);
+    }
+    record.predicted_damping = lambda;
+    if (!(lambda >= opt.lambda_min)) {
+      write_back();
+      return finish(NewtonStatus::kDampingTooSmall,
+                    "predicted damping factor " + FormatDouble(lambda) + " below lambda_min " +
+                        FormatDouble(opt.lambda_min) + " at iteration " + std::to_string(k) +
+                        " (the problem is too nonlinear from this point: try continuation or a better start)");
+    }
+
+    // Relaxed acceptance far from the solution (the paper's C >> 1), Deuflhard's C = 1 near it.
+    const double measure =
+        opt.relaxation_measure == RelaxationMeasure::kScaledResidual ? record.scaled_residual : norm_dz;
+    const double acceptance = measure > opt.large_residual_threshold ? opt.relaxed_acceptance : 1.0;
+    record.acceptance_factor = acceptance;
+
+    // ---- Steps 3-5: trial points until one passes the monotonicity test.
+    bool have_saved = false;   // an accepted trial is set aside while a larger step is retried
+    bool retried = false;
+    double theta = kNaN, mu_prime = kNaN, norm_dzbar = kNaN;
+    double saved_lambda = 0.0, saved_theta = 0.0, saved_mu_prime = 0.0, saved_norm_dzbar = 0.0;
+    int trials = 0;
+    // Returns false when lambda cannot be reduced any further.
+    auto reduce = [&](double proposal) -> bool {
+      if (lambda <= opt.lambda_min) return false;
+      lambda = std::max(opt.lambda_min, proposal);  // one last trial exactly at lambda_min
+      return true;
+    };
+    auto restore_saved = [&]() {
+      z_trial.swap(z_saved);
+      f_trial.swap(f_saved);
+      dzbar.swap(dzbar_saved);
+      lambda = saved_lambda;
+      theta = saved_theta;
+      mu_prime = saved_mu_prime;
+      norm_dzbar = saved_norm_dzbar;
+    };
+
+    while (true) {
+      ++trials;
+      for (int i = 0; i < n; ++i) z_trial[i] = z[i] + lambda * dz[i];
+      {
+        ScopedTimer timer(&summary.timings.evaluation);
+        evaluation = EvaluateResidual(system, z_trial, &f_trial, &message);
+        ++summary.residual_evaluations;
+      }
+      if (evaluation == Evaluation::kFatal) {
+        write_back();
+        return finish(NewtonStatus::kEvaluationFailed, "residual at a trial point of iteration " +
+                                                           std::to_string(k) + ": " + message);
+      }
+      if (evaluation == Evaluation::kRecoverable) {
+        // Outside the domain of the model (a NaN, a barrier crossed): a shorter step may be inside.
+        ++summary.rejected_trials;
+        if (log && opt.print_level >= 2) PrintTrial(*log, lambda, kNaN, kNaN, kNaN, ("not evaluable: " + message).c_str());
+        if (have_saved) {
+          restore_saved();
+          break;
+        }
+        if (!reduce(0.5 * lambda)) {
+          write_back();
+          return finish(NewtonStatus::kDampingTooSmall,
+                        "damping factor reached lambda_min " + FormatDouble(opt.lambda_min) + " at iteration " +
+                            std::to_string(k) + "; the last trial point could not be evaluated: " + message);
+        }
+        continue;
+      }
+
+      // Simplified correction with the same factorisation: dZbar = -J_k^{-1} F(trial).
+      if (!solve_correction(f_trial, &dzbar)) {
+        write_back();
+        return finish(NewtonStatus::kLinearSolverFailed,
+                      "solve at iteration " + std::to_string(k) + ": " + linear_solver_->message());
+      }
+      norm_dzbar = ScaledNorm(dzbar, weight);
+      theta = norm_dzbar / norm_dz;
+      // Corrected (a-posteriori) damping mu' = (1/2) ||dZ|| lambda^2 / ||dZbar - (1 - lambda) dZ||.
+      const double deviation = ScaledNormOfDifference(dzbar, 1.0 - lambda, dz, weight);
+      mu_prime = deviation > 0.0 ? 0.5 * norm_dz * lambda * lambda / deviation : kInf;
+      const double bound = acceptance * (opt.restricted ? 1.0 - 0.25 * lambda : 1.0 - 0.5 * lambda);
+
+      if (theta <= bound) {
+        if (opt.retry_larger_step && !retried && lambda < 1.0 && mu_prime >= 4.0 * lambda) {
+          if (log && opt.print_level >= 2) PrintTrial(*log, lambda, theta, bound, mu_prime, "accepted, retry larger");
+          // Keep this trial and try the larger step min(1, mu') once.
+          z_saved.swap(z_trial);
+          f_saved.swap(f_trial);
+          dzbar_saved.swap(dzbar);
+          saved_lambda = lambda;
+          saved_theta = theta;
+          saved_mu_prime = mu_prime;
+          saved_norm_dzbar = norm_dzbar;
+          have_saved = true;
+          retried = true;
+          ++summary.larger_step_retries;
+          lambda = std::min(1.0, mu_prime);
+          continue;
+        }
+        if (log && opt.print_level >= 2) PrintTrial(*log, lambda, theta, bound, mu_prime, "accepted");
+        break;
+      }
+      ++summary.rejected_trials;
+      if (log && opt.print_level >= 2) PrintTrial(*log, lambda, theta, bound, mu_prime, "rejected");
+      if (have_saved) {
+        restore_saved();
+        break;
+      }
+      // A NaN mu' (from an overflowing correction) must not jump straight to lambda_min.
+      if (!reduce(std::isnan(mu_prime) ? 0.5 * lambda : std::min(mu_prime, 0.5 * lambda))) {
+        write_back();
+        return finish(NewtonStatus::kDampingTooSmall,
+                      "damping factor reached lambda_min " + FormatDouble(opt.lambda_min) + " at iteration " +
+                          std::to_string(k) + " without passing the monotonicity test (contraction " +
+                          FormatDouble(theta) + "); the problem may have no solution near this start");
+      }
+    }
+
+    // ---- Accept Z^{k+1}.
+    z_previous.swap(z);
+    z.swap(z_trial);
+    f.swap(f_trial);
+    dz_previous.swap(dz);
+    dzbar_previous = dzbar;
+    lambda_previous = lambda;
+    have_previous = true;
+    ++summary.iterations;
+    summary.final_scaled_correction = norm_dzbar;
+    summary.final_scaled_residual = ScaledResidual(f, row_scale);
+
+    record.damping = lambda;
+    record.contraction = theta;
+    record.corrected_damping = mu_prime;
+    record.simplified_correction = norm_dzbar;
+    record.trials = trials;
+    record.time = SecondsSince(start);
+    summary.history.push_back(record);
+    if (opt.record_iterates) summary.iterates.push_back(z);
+    if (log) PrintRow(*log, record);
+
+    // ---- Step 6: converged after a full step with a small simplified correction.
+    if (lambda == 1.0 && norm_dzbar <= opt.tolerance) {
+      if (opt.apply_final_correction) {
+        for (int i = 0; i < n; ++i) z_trial[i] = z[i] + dzbar[i];
+        {
+          ScopedTimer timer(&summary.timings.evaluation);
+          evaluation = EvaluateResidual(system, z_trial, &f_trial, &message);
+          ++summary.residual_evaluations;
+        }
+        if (evaluation == Evaluation::kOk) {
+          z.swap(z_trial);
+          f.swap(f_trial);
+          summary.final_scaled_residual = ScaledResidual(f, row_scale);
+          if (opt.record_iterates) summary.iterates.back() = z;
+        }
+      }
+      write_back();
+      return finish(NewtonStatus::kConverged, "");
+    }
+
+    if (opt.iteration_callback) {
+      bool keep_going = true;
+      std::string stop_reason = "stopped by the iteration callback after iteration " + std::to_string(k);
+      try {
+        keep_going = opt.iteration_callback(record);
+      } catch (const std::exception& e) {
+        keep_going = false;
+        stop_reason = std::string("the iteration callback threw: ") + e.what();
+      } catch (...) {
+        keep_going = false;
+        stop_reason = "the iteration callback threw an unknown exception";
+      }
+      if (!keep_going) {
+        write_back();
+        return finish(NewtonStatus::kInterrupted, stop_reason);
+      }
+    }
+  }
+
+  write_back();
+  return finish(NewtonStatus::kIterationLimit,
+                "no convergence in " + std::to_string(opt.max_iterations) + " iterations (scaled correction " +
+                    FormatDouble(summary.final_scaled_correction) + ", tolerance " + FormatDouble(opt.tolerance) +
+                    ")");
+}
+
+NewtonSummary SolveNewton(const NewtonOptions& options, NonlinearSystem& system, std::vector<double>* z) {
+  NewtonSolver solver(options);
+  return solver.Solve(system, z);
+}
+
+}  // namespace costate
