@@ -1,0 +1,27 @@
+# Pendulum in natural coordinates (x1, y1), y downward, the rod length kept by a penalty
+# formulation (method.md section 1), swung up by a bounded torque from hanging at rest to a free
+# final angle at rest, rewarded for height at the end.
+name: pendulum_natural
+independent: t
+domain: [0, 3]
+constants: {L: 1, g: 9.81, m: 1, alpha: 1e3, xi: 1, w: 10}
+states: [x1, y1, vx, vy]
+controls: [tau]
+definitions:
+  Phi:   x1^2 + y1^2 - L^2
+  dPhi:  2*(x1*vx + y1*vy)
+  ddPhi: 2*(vx^2 + vy^2) + 2*(x1*der(vx) + y1*der(vy))
+  pen:   alpha*(ddPhi + 2*xi*w*dPhi + w^2*Phi)
+dynamics:
+  implicit:
+    - der(x1) - vx
+    - der(y1) - vy
+    - m*der(vx) + 2*x1*pen - tau*y1/L^2
+    - m*der(vy) + 2*y1*pen - m*g + tau*x1/L^2
+cost: {lagrange: tau^2/2, final: 10*y1}
+boundary:
+  parameters: [theta_f]
+  initial: {x1: 0, y1: L, vx: 0, vy: 0}
+  final:   {x1: L*sin(theta_f), y1: L*cos(theta_f), vx: 0, vy: 0}
+controls_bounds: {tau: {min: -5, max: 5, penalty: cos_log, epsilon: 1e-3, tolerance: 1e-2}}
+mesh: {intervals: 400}

@@ -1,0 +1,447 @@
+// C++ emission of the derived conditions (the plugin ABI of plugin/include/costate/abi.h).
+//
+// Each function is printed in static single assignment form: every distinct subexpression of all
+// the outputs of the function becomes one `const double tK = ...;`, found through a map keyed by
+// GiNaC's structural order. That is full common-subexpression elimination across the outputs of a
+// block. The traversal order is GiNaC's canonical order, so the same model gives the same bytes.
+// Large blocks are split into parts in separate files so they compile in parallel.
+#include "emit.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "costate/abi.h"
+
+namespace costate::symbolic {
+
+using GiNaC::ex;
+using GiNaC::numeric;
+
+extern const char* const kAbiHeaderText;  // abi.h, embedded at build time (abi_header.cpp)
+
+namespace {
+
+std::string Literal(double v) {
+  if (std::isnan(v) || std::isinf(v)) throw BuildError("a non-finite constant appears in the model");
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  std::string s = buf;
+  if (s.find_first_of(".eE") == std::string::npos) s += ".0";
+  return v < 0 ? "(" + s + ")" : s;
+}
+
+class FunctionWriter {
+ public:
+  explicit FunctionWriter(const std::map<ex, std::string, GiNaC::ex_is_less>& inputs) : inputs_(inputs) {}
+
+  std::string Value(const ex& e) {
+    if (GiNaC::is_a<numeric>(e)) {
+      const numeric& num = GiNaC::ex_to<numeric>(e);
+      if (!num.is_real()) throw BuildError("a complex number appears in the model equations");
+      return Literal(num.to_double());
+    }
+    if (GiNaC::is_a<GiNaC::constant>(e)) return Literal(GiNaC::ex_to<numeric>(e.evalf()).to_double());
+    if (GiNaC::is_a<GiNaC::symbol>(e)) {
+      auto it = inputs_.find(e);
+      if (it == inputs_.end())
+        throw BuildError("internal: symbol '" + GiNaC::ex_to<GiNaC::symbol>(e).get_name() +
+                         "' has no input in this generated function");
+      return it->second;
+    }
+    auto hit = memo_.find(e);
+    if (hit != memo_.end()) return hit->second;
+    std::string rhs = Compound(e);
+    std::string name = "t" + std::to_string(next_++);
+    body_ << "  const double " << name << " = " << rhs << ";\n";
+    memo_.emplace(e, name);
+    return name;
+  }
+
+  std::string body() const { return body_.str(); }
+
+ private:
+  std::string Compound(const ex& e) {
+    if (GiNaC::is_a<GiNaC::add>(e)) {
+      std::string s;
+      for (size_t i = 0; i < e.nops(); ++i) s += (i ? " + " : "") + Value(e.op(i));
+      return s;
+    }
+    if (GiNaC::is_a<GiNaC::mul>(e)) {
+      std::string s;
+      for (size_t i = 0; i < e.nops(); ++i) s += (i ? " * " : "") + Value(e.op(i));
+      return s;
+    }
+    if (GiNaC::is_a<GiNaC::power>(e)) return Power(e.op(0), e.op(1));
+    if (GiNaC::is_a<GiNaC::function>(e)) return Function(e);
+    std::ostringstream s;
+    s << e;
+    throw BuildError("cannot emit C++ for the expression '" + s.str() + "'");
+  }
+
+  std::string Power(const ex& base, const ex& exponent) {
+    std::string b = Value(base);
+    if (GiNaC::is_a<numeric>(exponent)) {
+      const numeric& k = GiNaC::ex_to<numeric>(exponent);
+      if (k.is_integer()) {
+        long p = k.to_long();
+        long a = std::labs(p);
+        std::string prod;
+        if (a <= 4) {
+          for (long i = 0; i < a; ++i) prod += (i ? " * " : "") + b;
+        } else {
+          prod = "std::pow(" + b + ", " + std::to_string(a) + ".0)";
+        }
+        if (p == 0) return "1.0";
+        return p > 0 ? prod : "1.0 / (" + prod + ")";
+      }
+      if (k == numeric(1, 2)) return "std::sqrt(" + b + ")";
+      if (k == numeric(-1, 2)) return "1.0 / std::sqrt(" + b + ")";
+      if (k == numeric(3, 2)) return b + " * std::sqrt(" + b + ")";
+      if (k == numeric(-3, 2)) return "1.0 / (" + b + " * std::sqrt(" + b + "))";
+    }
+    return "std::pow(" + b + ", " + Value(exponent) + ")";
+  }
+
+  std::string Function(const ex& e) {
+    static const std::map<std::string, std::string> names = {
+        {"sin", "std::sin"},   {"cos", "std::cos"},   {"tan", "std::tan"},     {"exp", "std::exp"},
+        {"log", "std::log"},   {"atan", "std::atan"}, {"asin", "std::asin"},   {"acos", "std::acos"},
+        {"sinh", "std::sinh"}, {"cosh", "std::cosh"}, {"tanh", "std::tanh"},   {"atan2", "std::atan2"},
+        {"abs", "std::fabs"},  {"asinh", "std::asinh"}, {"acosh", "std::acosh"}, {"atanh", "std::atanh"}};
+    const std::string name = GiNaC::ex_to<GiNaC::function>(e).get_name();
+    std::vector<std::string> args;
+    for (size_t i = 0; i < e.nops(); ++i) args.push_back(Value(e.op(i)));
+    auto it = names.find(name);
+    if (it != names.end()) {
+      std::string s = it->second + "(";
+      for (size_t i = 0; i < args.size(); ++i) s += (i ? ", " : "") + args[i];
+      return s + ")";
+    }
+    if (name == "csgn") return "(" + args[0] + " > 0.0 ? 1.0 : (" + args[0] + " < 0.0 ? -1.0 : 0.0))";
+    throw BuildError("the function '" + name + "' has no C++ equivalent in generated code");
+  }
+
+  const std::map<ex, std::string, GiNaC::ex_is_less>& inputs_;
+  std::map<ex, std::string, GiNaC::ex_is_less> memo_;
+  std::ostringstream body_;
+  int next_ = 0;
+};
+
+std::string Quote(const std::string& s) {
+  std::string out = "\"";
+  for (char ch : s) {
+    if (ch == '"' || ch == '\\') out += '\\';
+    if (ch == '\n') { out += "\\n"; continue; }
+    out += ch;
+  }
+  return out + "\"";
+}
+
+}  // namespace
+
+Emitter::Emitter(const Ocp& ocp, const GenerateOptions& options, std::string out_dir)
+    : ocp_(ocp), options_(options), out_dir_(std::move(out_dir)) {
+  const int n = ocp.n();
+  for (int i = 0; i < n; ++i) {
+    point_inputs_[ocp.x[i]] = "y[" + std::to_string(i) + "]";
+    point_inputs_[ocp.lambda[i]] = "y[" + std::to_string(n + i) + "]";
+    boundary_inputs_[ocp.x0[i]] = "y0[" + std::to_string(i) + "]";
+    boundary_inputs_[ocp.l0[i]] = "y0[" + std::to_string(n + i) + "]";
+    boundary_inputs_[ocp.xN[i]] = "yN[" + std::to_string(i) + "]";
+    boundary_inputs_[ocp.lN[i]] = "yN[" + std::to_string(n + i) + "]";
+  }
+  for (int i = 0; i < 2 * n; ++i) point_inputs_[ocp.v[i]] = "v[" + std::to_string(i) + "]";
+  for (int j = 0; j < ocp.m(); ++j) point_inputs_[ocp.u[j]] = "u[" + std::to_string(j) + "]";
+  for (size_t k = 0; k < ocp.c.size(); ++k) {
+    point_inputs_[ocp.c[k]] = "c[" + std::to_string(k) + "]";
+    boundary_inputs_[ocp.c[k]] = "c[" + std::to_string(k) + "]";
+  }
+  for (size_t k = 0; k < ocp.d.size(); ++k) {
+    point_inputs_[ocp.d[k]] = "d[" + std::to_string(k) + "]";
+    point_inputs_[ocp.dd[k]] = "dd[" + std::to_string(k) + "]";
+    boundary_inputs_[ocp.d0[k]] = "d0[" + std::to_string(k) + "]";
+    boundary_inputs_[ocp.dN[k]] = "dN[" + std::to_string(k) + "]";
+  }
+  for (int j = 0; j < ocp.r(); ++j) boundary_inputs_[ocp.rho[j]] = "rho[" + std::to_string(j) + "]";
+  point_inputs_[ocp.z] = "z";
+}
+
+std::string Emitter::Header() const {
+  return "// Generated by " + std::string(kGeneratorVersion) + " from " + ocp_.file + "\n// model '" + ocp_.name +
+         "', hash " + ocp_.hash + ". Do not edit: regenerate from the model file.\n";
+}
+
+void Emitter::WriteFile(const std::string& name, const std::string& text) {
+  std::string path = out_dir_ + "/" + name;
+  std::ofstream f(path, std::ios::binary);
+  if (!f) throw BuildError("cannot write " + path);
+  f << text;
+  if (!f) throw BuildError("cannot write " + path);
+  files_.push_back(path);
+  if (name.size() > 4 && name.substr(name.size() - 4) == ".cpp") sources_.push_back(name);
+}
+
+std::string Emitter::Role(const std::string& role, const std::string& comment, const std::vector<ex>& outputs,
+                          bool boundary) {
+  const std::string fname = "costate_" + role;
+  const std::string point_type = boundary ? "costate_boundary_point" : "costate_point";
+  const std::string prologue =
+      boundary ? "  const double* y0 = p->y0; const double* yN = p->yN; const double* rho = p->rho;\n"
+                 "  const double* c = p->c; const double* d0 = p->d0; const double* dN = p->dN;\n"
+                 "  (void)y0; (void)yN; (void)rho; (void)c; (void)d0; (void)dN;\n"
+               : "  const double z = p->z; const double* y = p->y; const double* u = p->u; const double* c = p->c;\n"
+                 "  const double* d = p->d; const double* dd = p->dd; const double* v = p->v;\n"
+                 "  (void)z; (void)y; (void)u; (void)c; (void)d; (void)dd; (void)v;\n";
+  const auto& inputs = boundary ? boundary_inputs_ : point_inputs_;
+  auto function_text = [&](const std::string& name, size_t begin, size_t end) {
+    FunctionWriter w(inputs);
+    std::vector<std::string> values;
+    for (size_t i = begin; i < end; ++i) values.push_back(w.Value(outputs[i]));
+    std::ostringstream s;
+    s << "extern \"C\" int32_t " << name << "(const " << point_type << "* p, double* out) {\n" << prologue << w.body();
+    for (size_t i = begin; i < end; ++i) s << "  out[" << i << "] = " << values[i - begin] << ";\n";
+    s << "  for (int i = " << begin << "; i < " << end << "; ++i)\n"
+      << "    if (!std::isfinite(out[i])) return COSTATE_NONFINITE;\n"
+      << "  return COSTATE_OK;\n}\n";
+    return s.str();
+  };
+  const std::string includes = "#include <cmath>\n#include <cstdint>\n\n#include \"costate_abi.h\"\n\n";
+  const size_t per_part = static_cast<size_t>(std::max(1, options_.max_outputs_per_part));
+  std::ostringstream main;
+  main << Header() << "// " << comment << "\n" << includes;
+  if (outputs.size() <= per_part) {
+    main << function_text(fname, 0, outputs.size());
+  } else {
+    std::ostringstream calls;
+    int parts = 0;
+    for (size_t begin = 0; begin < outputs.size(); begin += per_part, ++parts) {
+      size_t end = std::min(outputs.size(), begin + per_part);
+      std::string part = fname + "_p" + std::to_string(parts);
+      WriteFile(role + "_p" + std::to_string(parts) + ".cpp",
+                Header() + "// " + comment + " (outputs " + std::to_string(begin) + " to " + std::to_string(end - 1) +
+                    ")\n" + includes + function_text(part, begin, end));
+      main << "extern \"C\" int32_t " << part << "(const " << point_type << "* p, double* out);\n";
+      calls << "  if (int32_t rc = " << part << "(p, out)) return rc;\n";
+    }
+    main << "\nextern \"C\" int32_t " << fname << "(const " << point_type << "* p, double* out) {\n"
+         << calls.str() << "  return COSTATE_OK;\n}\n";
+  }
+  WriteFile(role + ".cpp", main.str());
+  declarations_ << "extern \"C\" int32_t " << fname << "(const " << point_type << "* p, double* out);\n";
+  return fname;
+}
+
+Emitter::Sparse Emitter::ToSparse(const GiNaC::matrix& m) {
+  Sparse s;
+  s.rows = static_cast<int>(m.rows());
+  s.cols = static_cast<int>(m.cols());
+  for (unsigned j = 0; j < m.cols(); ++j)  // compressed-column order, as abi.h requires
+    for (unsigned i = 0; i < m.rows(); ++i)
+      if (!m(i, j).is_zero()) {
+        s.row.push_back(static_cast<int>(i));
+        s.col.push_back(static_cast<int>(j));
+        s.values.push_back(m(i, j));
+      }
+  return s;
+}
+
+GeneratedSources Emitter::Emit() {
+  const Ocp& o = ocp_;
+  std::ostringstream table;  // member assignments of the model table
+  std::ostringstream arrays;
+  auto pattern = [&](const std::string& member, const GiNaC::matrix& m, const std::string& role,
+                     const std::string& comment) {
+    Sparse s = ToSparse(m);
+    std::string fn = Role(role, comment, s.values, false);
+    auto list = [](const std::vector<int>& v) {
+      std::string t;
+      for (size_t i = 0; i < v.size(); ++i) t += (i ? (i % 20 ? ", " : ",\n    ") : "") + std::to_string(v[i]);
+      return t;
+    };
+    if (!s.row.empty()) {
+      arrays << "static const int32_t " << member << "_row[] = {" << list(s.row) << "};\n";
+      arrays << "static const int32_t " << member << "_col[] = {" << list(s.col) << "};\n";
+    }
+    table << "  m." << member << " = costate_pattern{" << s.rows << ", " << s.cols << ", "
+          << s.row.size() << ", " << (s.row.empty() ? "nullptr" : member + "_row") << ", "
+          << (s.row.empty() ? "nullptr" : member + "_col") << "};\n";
+    return fn;
+  };
+  auto boundary_pattern = [&](const std::string& member, const GiNaC::matrix& m, const std::string& comment) {
+    Sparse s = ToSparse(m);
+    std::string fn = Role(member, comment, s.values, true);
+    auto list = [](const std::vector<int>& v) {
+      std::string t;
+      for (size_t i = 0; i < v.size(); ++i) t += (i ? ", " : "") + std::to_string(v[i]);
+      return t;
+    };
+    if (!s.row.empty()) {
+      arrays << "static const int32_t " << member << "_row[] = {" << list(s.row) << "};\n";
+      arrays << "static const int32_t " << member << "_col[] = {" << list(s.col) << "};\n";
+    }
+    table << "  m." << member << " = costate_pattern{" << s.rows << ", " << s.cols << ", " << s.row.size() << ", "
+          << (s.row.empty() ? "nullptr" : member + "_row") << ", " << (s.row.empty() ? "nullptr" : member + "_col")
+          << "};\n";
+    return fn;
+  };
+
+  {
+    const std::string fn = pattern("M", o.M, "M", "M(y) = [[T, -A^T], [A, 0]], T = W^T - W (method.md section 2)");
+    table << "  m.eval_M = " << fn << ";\n";
+  }
+  {
+    const std::string fn = pattern("dMv_dy", o.dMv_dy, "dMv_dy", "d(M(y) v)/dy for the midpoint Jacobian blocks (method.md section 3)");
+    table << "  m.eval_dMv_dy = " << fn << ";\n";
+  }
+  {
+    const std::string fn = Role("n", "n(y, u) = (grad_x H, b) (method.md section 2)", o.n_vec, false);
+    table << "  m.eval_n = " << fn << ";\n";
+  }
+  {
+    const std::string fn = pattern("dn_dy", o.dn_dy, "dn_dy", "dn/dy");
+    table << "  m.eval_dn_dy = " << fn << ";\n";
+  }
+  {
+    const std::string fn = pattern("dn_du", o.dn_du, "dn_du", "dn/du");
+    table << "  m.eval_dn_du = " << fn << ";\n";
+  }
+  {
+    const std::string fn = pattern("A", o.A, "A", "A(x), the mass matrix of the dynamics A x' + b = 0");
+    table << "  m.eval_A = " << fn << ";\n";
+  }
+  if (o.m() > 0) {
+    {
+    const std::string fn = Role("g", "g(y, u) = grad_u H, the control equations", o.g, false);
+    table << "  m.eval_g = " << fn << ";\n";
+  }
+    {
+    const std::string fn = pattern("dg_dy", o.dg_dy, "dg_dy", "dg/dy");
+    table << "  m.eval_dg_dy = " << fn << ";\n";
+  }
+    {
+    const std::string fn = pattern("dg_du", o.dg_du, "dg_du", "dg/du");
+    table << "  m.eval_dg_du = " << fn << ";\n";
+  }
+  } else {
+    table << "  m.dg_dy = costate_pattern{0, " << 2 * o.n() << ", 0, nullptr, nullptr};\n";
+    table << "  m.dg_du = costate_pattern{0, 0, 0, nullptr, nullptr};\n";
+  }
+  if (o.control_mode == ControlMode::kClosedForm)
+    {
+    const std::string fn = Role("u_closed", "the controls solving g(y, u) = 0 in closed form (method.md section 3)", o.u_closed, false);
+    table << "  m.eval_u_closed = " << fn << ";\n";
+  }
+  {
+    const std::string fn = Role("lagrange", "the integrand f_p and its penalty part", {o.lagrange, o.penalty}, false);
+    table << "  m.eval_lagrange = " << fn << ";\n";
+  }
+  std::vector<ex> guess(o.y_guess);
+  guess.insert(guess.end(), o.u_guess.begin(), o.u_guess.end());
+  {
+    const std::string fn = Role("guess", "the initial guess y(z), u(z) of the model file", guess, false);
+    table << "  m.eval_guess = " << fn << ";\n";
+  }
+  {
+    const std::string fn = Role("dH_dc", "d/dc (f_p + lambda^T (A x' + b)), x' = v: the parameter sensitivity integrand", o.dH_dc, false);
+    table << "  m.eval_dH_dc = " << fn << ";\n";
+  }
+
+  {
+    const std::string fn = Role("bc", "boundary rows: x_i - L_i(rho), x_f - L_f(rho), transversality (method.md section 2)", o.bc, true);
+    table << "  m.eval_bc = " << fn << ";\n";
+  }
+  {
+    const std::string fn = boundary_pattern("bc_y0", o.bc_y0, "d bc / d y_0");
+    table << "  m.eval_bc_y0 = " << fn << ";\n";
+  }
+  {
+    const std::string fn = boundary_pattern("bc_yN", o.bc_yN, "d bc / d y_N");
+    table << "  m.eval_bc_yN = " << fn << ";\n";
+  }
+  {
+    const std::string fn = boundary_pattern("bc_rho", o.bc_rho, "d bc / d rho");
+    table << "  m.eval_bc_rho = " << fn << ";\n";
+  }
+  {
+    const std::string fn = Role("endpoint", "endpoint costs q_i, q_f", {o.q_initial, o.q_final}, true);
+    table << "  m.eval_endpoint = " << fn << ";\n";
+  }
+  {
+    const std::string fn = Role("param_guess", "the guess of the boundary parameters from the guessed end states", o.param_guess, true);
+    table << "  m.eval_param_guess = " << fn << ";\n";
+  }
+  {
+    const std::string fn = Role("dq_dc", "the boundary part of dJ/dc", o.dq_dc, true);
+    table << "  m.eval_dq_dc = " << fn << ";\n";
+  }
+
+  // Names and the table.
+  std::ostringstream model;
+  auto names = [&](const std::string& id, const std::vector<std::string>& v) {
+    if (v.empty()) {
+      table << "  m." << id << " = nullptr;\n";
+      return;
+    }
+    arrays << "static const char* const " << id << "[] = {";
+    for (size_t i = 0; i < v.size(); ++i) arrays << (i ? ", " : "") << Quote(v[i]);
+    arrays << "};\n";
+    table << "  m." << id << " = " << id << ";\n";
+  };
+  names("state_names", o.state_names);
+  names("control_names", o.control_names);
+  names("param_names", o.param_names);
+  names("constant_names", o.constant_names);
+  names("data_names", o.data_names);
+  names("equation_names", o.equation_names);
+  names("boundary_names", o.boundary_names);
+  if (!o.constant_defaults.empty()) {
+    arrays << "static const double constant_defaults[] = {";
+    for (size_t i = 0; i < o.constant_defaults.size(); ++i) arrays << (i ? ", " : "") << Literal(o.constant_defaults[i]);
+    arrays << "};\nstatic const int32_t constant_kinds[] = {";
+    for (size_t i = 0; i < o.constant_kinds.size(); ++i) arrays << (i ? ", " : "") << o.constant_kinds[i];
+    arrays << "};\n";
+    table << "  m.constant_defaults = constant_defaults;\n  m.constant_kinds = constant_kinds;\n";
+  }
+  const int mode = o.control_mode == ControlMode::kNone         ? COSTATE_CONTROLS_NONE
+                   : o.control_mode == ControlMode::kClosedForm ? COSTATE_CONTROLS_CLOSED_FORM
+                                                                : COSTATE_CONTROLS_NEWTON;
+  model << Header() << "// The model table: dimensions, names, sparsity patterns and evaluators.\n"
+        << "#include <cstdint>\n\n#include \"costate_abi.h\"\n#include \"functions.h\"\n\nnamespace {\n"
+        << arrays.str() << "\ncostate_model MakeModel() {\n  costate_model m{};\n"
+        << "  m.abi_version = COSTATE_ABI_VERSION;\n  m.struct_size = sizeof(costate_model);\n"
+        << "  m.name = " << Quote(o.name) << ";\n  m.hash = " << Quote(o.hash) << ";\n"
+        << "  m.source_file = " << Quote(o.file) << ";\n  m.independent = " << Quote(o.independent) << ";\n"
+        << "  m.n_states = " << o.n() << ";\n  m.n_controls = " << o.m() << ";\n  m.n_params = " << o.r()
+        << ";\n  m.n_constants = " << o.c.size() << ";\n  m.n_data = " << o.d.size() << ";\n"
+        << "  m.free_final = " << (o.free_final ? 1 : 0) << ";\n  m.z_initial = " << Literal(o.z_initial)
+        << ";\n  m.z_final = " << Literal(o.z_final) << ";\n  m.control_mode = " << mode << ";\n"
+        << table.str() << "  return m;\n}\n}  // namespace\n\n"
+        << "extern \"C\" __attribute__((visibility(\"default\"))) const costate_model* costate_model_entry_v1(void) {\n"
+        << "  static const costate_model model = MakeModel();\n  return &model;\n}\n";
+  WriteFile("model.cpp", model.str());
+  WriteFile("functions.h", Header() + "#pragma once\n#include <cstdint>\n#include \"costate_abi.h\"\n\n" + declarations_.str());
+  WriteFile("costate_abi.h", kAbiHeaderText);
+
+  std::ostringstream make;
+  make << "# " << Header().substr(3, Header().find('\n') - 3) << "\n# Builds the model plugin: make TARGET=lib.so\n"
+       << "CXX ?= c++\nOPT ?= -O2\nTARGET ?= model.so\n"
+       << "CXXFLAGS = -std=c++17 $(OPT) -fPIC -fvisibility=hidden -fno-math-errno\nSOURCES =";
+  std::vector<std::string> sorted = sources_;
+  std::sort(sorted.begin(), sorted.end());
+  for (const auto& s : sorted) make << " \\\n  " << s;
+  make << "\nOBJECTS = $(SOURCES:.cpp=.o)\n\n$(TARGET): $(OBJECTS)\n\t$(CXX) -shared -o $@ $(OBJECTS)\n\n"
+       << "%.o: %.cpp costate_abi.h functions.h\n\t$(CXX) $(CXXFLAGS) -c $< -o $@\n";
+  WriteFile("Makefile", make.str());
+
+  GeneratedSources out;
+  out.model_name = o.name;
+  out.hash = o.hash;
+  out.files = files_;
+  return out;
+}
+
+}  // namespace costate::symbolic

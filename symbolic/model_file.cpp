@@ -1,0 +1,852 @@
+// Reading a model file (YAML, docs/model-format.md) into the symbolic Ocp.
+//
+// Expressions are parsed by GiNaC's parser in strict mode against a symbol table that grows as the
+// file is read: constants, the independent variable, states, controls, data functions, then each
+// definition in order (a definition is inlined where it is used). Calls that GiNaC does not know are
+// registered GiNaC functions (der, data functions, the regularised functions) that are expanded
+// right after parsing, so every error can still name the YAML node it came from.
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <fstream>
+#include <functional>
+#include <set>
+#include <sstream>
+
+#include "costate/abi.h"
+#include "costate/symbolic/ocp.hpp"
+#include "symbolic_util.hpp"
+
+namespace costate::symbolic {
+
+using GiNaC::ex;
+using GiNaC::exmap;
+using GiNaC::numeric;
+
+namespace {
+
+// The GiNaC functions the parser understands beyond GiNaC's own, registered once per process.
+// GiNaC 1.8's parser treats a prototype table value as an encoded function serial (serial * 2 + 1),
+// not as a C++ reader function: see parse_context.h. We use that documented encoding.
+unsigned RegisteredFunction(const std::string& name, unsigned nargs) {
+  static std::map<std::pair<std::string, unsigned>, unsigned> serials;
+  auto key = std::make_pair(name, nargs);
+  auto it = serials.find(key);
+  if (it != serials.end()) return it->second;
+  unsigned serial = GiNaC::function::register_new(GiNaC::function_options(name, nargs));
+  serials[key] = serial;
+  return serial;
+}
+
+GiNaC::reader_func EncodeSerial(unsigned serial) {
+  std::uintptr_t u = (static_cast<std::uintptr_t>(serial) << 1) | 1u;
+  return reinterpret_cast<GiNaC::reader_func>(reinterpret_cast<void*>(u));
+}
+
+struct RegularisedFunction {
+  const char* name;
+  unsigned nargs;
+};
+constexpr RegularisedFunction kRegularised[] = {
+    {"rabs", 2}, {"rsign", 2}, {"rpos", 2}, {"rmax", 3}, {"rmin", 3}};
+
+const std::set<std::string>& ReservedNames() {
+  static const std::set<std::string> names = {
+      "Pi", "pi", "I", "Euler", "Catalan", "der", "sin", "cos", "tan", "exp", "log", "sqrt",
+      "abs", "atan", "atan2", "asin", "acos", "sinh", "cosh", "tanh", "pow", "power", "rabs",
+      "rsign", "rpos", "rmax", "rmin", "step", "csgn", "min", "max", "free", "lambda"};
+  return names;
+}
+
+const char* const kTopLevelKeys[] = {
+    "name", "description", "independent", "domain", "constants", "data", "states", "controls",
+    "definitions", "dynamics", "cost", "boundary", "controls_bounds", "constraints", "guess",
+    "mesh", "continuation"};
+
+class Reader {
+ public:
+  explicit Reader(std::string file) : file_(std::move(file)) {}
+
+  [[noreturn]] void Fail(const YAML::Node& node, const std::string& message) const {
+    if (node.IsDefined() && node.Mark().line >= 0)
+      throw ModelError(file_, node.Mark().line + 1, node.Mark().column + 1, message);
+    throw ModelError(file_, 0, 0, message);
+  }
+
+  YAML::Node Load() {
+    std::ifstream in(file_);
+    if (!in) throw ModelError(file_, 0, 0, "cannot open the model file");
+    try {
+      root_ = YAML::Load(in);
+    } catch (const YAML::ParserException& e) {
+      throw ModelError(file_, e.mark.line + 1, e.mark.column + 1, "YAML syntax error: " + e.msg);
+    }
+    if (!root_.IsMap()) Fail(root_, "a model file must be a YAML mapping of sections (name:, states:, ...)");
+    for (auto it = root_.begin(); it != root_.end(); ++it) {
+      std::string key = it->first.as<std::string>();
+      bool known = std::find(std::begin(kTopLevelKeys), std::end(kTopLevelKeys), key) !=
+                   std::end(kTopLevelKeys);
+      if (!known)
+        Fail(it->first, "unknown section '" + key + "'" +
+                            DidYouMean(key, std::vector<std::string>(std::begin(kTopLevelKeys),
+                                                                     std::end(kTopLevelKeys))));
+    }
+    return root_;
+  }
+
+  YAML::Node Required(const YAML::Node& map, const std::string& key, const YAML::Node& where) const {
+    YAML::Node n = map[key];
+    if (!n) Fail(where, "missing section '" + key + "'");
+    return n;
+  }
+
+  std::string Scalar(const YAML::Node& n, const std::string& what) const {
+    if (!n.IsScalar()) Fail(n, what + " must be a single value");
+    return n.Scalar();
+  }
+
+  double Number(const YAML::Node& n, const std::string& what) const {
+    std::string s = Scalar(n, what);
+    char* end = nullptr;
+    double v = std::strtod(s.c_str(), &end);
+    if (end == s.c_str() || *end != '\0' || !std::isfinite(v))
+      Fail(n, what + " must be a number, got '" + s + "'");
+    return v;
+  }
+
+  // Checks an identifier and that it is not taken yet.
+  void Declare(const YAML::Node& n, const std::string& name, const std::string& kind) {
+    static const std::string first = "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ_";
+    static const std::string rest = first + "0123456789";
+    if (name.empty() || first.find(name[0]) == std::string::npos ||
+        name.find_first_not_of(rest) != std::string::npos)
+      Fail(n, "'" + name + "' is not a valid name for a " + kind + " (letters, digits, _)");
+    if (ReservedNames().count(name)) Fail(n, "'" + name + "' is reserved and cannot name a " + kind);
+    if (name.rfind("lambda_", 0) == 0)
+      Fail(n, "'" + name + "': names starting with 'lambda_' are reserved for costates");
+    auto it = declared_.find(name);
+    if (it != declared_.end())
+      Fail(n, "duplicate name '" + name + "': already declared as a " + it->second.first +
+                  " on line " + std::to_string(it->second.second));
+    declared_[name] = {kind, n.Mark().line + 1};
+  }
+
+  std::vector<std::string> DeclaredNames() const {
+    std::vector<std::string> names;
+    for (const auto& kv : declared_) names.push_back(kv.first);
+    return names;
+  }
+
+  std::string file_;
+  YAML::Node root_;
+  std::map<std::string, std::pair<std::string, int>> declared_;
+};
+
+// Expands the registered functions of a freshly parsed expression.
+class Expander {
+ public:
+  Expander(const Reader& reader, Ocp& ocp, const std::map<std::string, int>& data_index)
+      : reader_(reader), ocp_(ocp), data_index_(data_index) {}
+
+  ex Expand(const ex& e, const YAML::Node& node, const std::string& what) {
+    node_ = &node;
+    what_ = &what;
+    return Walk(e);
+  }
+
+  GiNaC::realsymbol z_original;  // the independent variable as written
+
+ private:
+  ex Walk(const ex& e) {
+    if (GiNaC::is_a<GiNaC::function>(e)) {
+      const std::string name = GiNaC::ex_to<GiNaC::function>(e).get_name();
+      if (name == "der") return TotalDerivative(Walk(e.op(0)));
+      auto data = data_index_.find(name);
+      if (data != data_index_.end()) {
+        ex arg = Walk(e.op(0));
+        if (!arg.is_equal(z_original))
+          reader_.Fail(*node_, "data function '" + name + "' must be called with the independent variable, as " +
+                                   name + "(" + ocp_.independent + "), in " + *what_);
+        return ocp_.d[data->second];
+      }
+      if (name == "rabs" || name == "rsign" || name == "rpos" || name == "rmax" || name == "rmin") {
+        std::vector<ex> a;
+        for (size_t i = 0; i < e.nops(); ++i) a.push_back(Walk(e.op(i)));
+        return Regularised(name, a);
+      }
+      if (name == "abs" || name == "csgn" || name == "step")
+        reader_.Fail(*node_, "'" + name + "' is not differentiable; use the regularised r" +
+                                 (name == "abs" ? std::string("abs") : std::string("sign")) +
+                                 "(x, h) in " + *what_);
+    }
+    if (e.nops() == 0) return e;
+    GiNaC::exvector ops;
+    bool changed = false;
+    for (size_t i = 0; i < e.nops(); ++i) {
+      ops.push_back(Walk(e.op(i)));
+      if (!ops.back().is_equal(e.op(i))) changed = true;
+    }
+    if (!changed) return e;
+    return RebuildWith(e, ops);
+  }
+
+  static ex RebuildWith(const ex& e, const GiNaC::exvector& ops) {
+    // map() rebuilds any container with new operands; feed it the replacement operands in order.
+    struct Replace : GiNaC::map_function {
+      const GiNaC::exvector& ops;
+      size_t next = 0;
+      explicit Replace(const GiNaC::exvector& o) : ops(o) {}
+      ex operator()(const ex&) override { return ops[next++]; }
+    } replace(ops);
+    return e.map(replace);
+  }
+
+  // der(e) = sum_i de/dx_i der(x_i) + de/dz + sum_k de/dd_k d_k'(z)  (chain rule, issue 6).
+  ex TotalDerivative(const ex& arg) {
+    for (int j = 0; j < ocp_.m(); ++j)
+      if (arg.has(ocp_.u[j]))
+        reader_.Fail(*node_, "der() of an expression containing the control '" + ocp_.control_names[j] +
+                                 "' in " + *what_ + ": the dynamics must be linear in the derivatives");
+    for (int i = 0; i < ocp_.n(); ++i)
+      if (arg.has(ocp_.xdot[i]))
+        reader_.Fail(*node_, "nested der() in " + *what_ + ": second derivatives are not allowed; "
+                                 "introduce a state for the rate");
+    ex result = arg.diff(z_original);
+    for (int i = 0; i < ocp_.n(); ++i)
+      if (arg.has(ocp_.x[i])) result += arg.diff(ocp_.x[i]) * ocp_.xdot[i];
+    for (size_t k = 0; k < ocp_.d.size(); ++k)
+      if (arg.has(ocp_.d[k])) result += arg.diff(ocp_.d[k]) * ocp_.dd[k];
+    return result;
+  }
+
+  // Smooth stand-ins for non-differentiable functions (method.md section 5).
+  static ex Regularised(const std::string& name, const std::vector<ex>& a) {
+    if (name == "rabs") return GiNaC::sqrt(a[0] * a[0] + a[1] * a[1]);
+    if (name == "rsign") return a[0] / GiNaC::sqrt(a[0] * a[0] + a[1] * a[1]);
+    if (name == "rpos") return (a[0] + GiNaC::sqrt(a[0] * a[0] + a[1] * a[1])) / 2;
+    ex diff = a[0] - a[1];
+    ex root = GiNaC::sqrt(diff * diff + a[2] * a[2]);
+    if (name == "rmax") return (a[0] + a[1] + root) / 2;
+    return (a[0] + a[1] - root) / 2;  // rmin
+  }
+
+  const Reader& reader_;
+  Ocp& ocp_;
+  const std::map<std::string, int>& data_index_;
+  const YAML::Node* node_ = nullptr;
+  const std::string* what_ = nullptr;
+};
+
+// The penalty families (method.md section 5). Each returns P; `xi` maps [a, b] to [-1, 1].
+ex CosLogBarrier(const ex& u, const ex& a, const ex& b, const ex& eps, const ex& tol) {
+  ex xi = (2 * u - (a + b)) / (b - a);
+  ex scale = -eps / GiNaC::log(GiNaC::sin(GiNaC::Pi * tol / 2));  // P(b - delta) = epsilon
+  return -scale * GiNaC::log(GiNaC::cos(GiNaC::Pi * xi / 2));
+}
+// u solving P'(u) = r in closed form: xi = (2/pi) atan(r (b - a) / (scale pi)).
+ex CosLogInverse(const ex& r, const ex& a, const ex& b, const ex& eps, const ex& tol) {
+  ex scale = -eps / GiNaC::log(GiNaC::sin(GiNaC::Pi * tol / 2));
+  ex xi = 2 / GiNaC::Pi * GiNaC::atan(r * (b - a) / (scale * GiNaC::Pi));
+  return (a + b) / 2 + (b - a) / 2 * xi;
+}
+ex QuadraticPenalty(const ex& u, const ex& a, const ex& b, const ex& eps, const ex& tol) {
+  ex xi = (2 * u - (a + b)) / (b - a);
+  return eps * GiNaC::pow(xi / (1 - tol), 2);
+}
+ex QuadraticInverse(const ex& r, const ex& a, const ex& b, const ex& eps, const ex& tol) {
+  // P'(u) = 4 eps xi / ((1 - tol)^2 (b - a)) = r.
+  ex xi = r * GiNaC::pow(1 - tol, 2) * (b - a) / (4 * eps);
+  return (a + b) / 2 + (b - a) / 2 * xi;
+}
+// Path constraint g <= 0. Exterior: epsilon at g = tolerance, smooth positive part (h = 1/20).
+ex ExteriorPenalty(const ex& gval, const ex& eps, const ex& tol) {
+  ex s = gval / tol;
+  ex pos = (s + GiNaC::sqrt(s * s + numeric(1, 400))) / 2;
+  return eps * pos * pos;
+}
+// Interior: zero at g = -tolerance, infinite at g = 0; undefined (recoverable error) beyond.
+ex LogBarrier(const ex& gval, const ex& eps, const ex& tol) { return -eps * GiNaC::log(-gval / tol); }
+
+}  // namespace
+
+Ocp ParseModel(const std::string& path) {
+  Ocp ocp;
+  ocp.file = path;
+  ocp.z = GiNaC::realsymbol("z");
+  ocp.hash = ModelHash(path);
+  Reader reader(path);
+  YAML::Node root = reader.Load();
+
+  ocp.name = reader.Scalar(reader.Required(root, "name", root), "name");
+  {
+    static const std::string ok = "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_";
+    if (ocp.name.empty() || ocp.name.find_first_not_of(ok) != std::string::npos || std::isdigit(ocp.name[0]))
+      reader.Fail(root["name"], "the model name '" + ocp.name + "' must be an identifier (letters, digits, _)");
+  }
+  ocp.independent = root["independent"] ? reader.Scalar(root["independent"], "independent") : "t";
+  reader.Declare(root["independent"] ? root["independent"] : root, ocp.independent, "independent variable");
+
+  GiNaC::symtab table;
+  table["pi"] = GiNaC::Pi;
+  table["Pi"] = GiNaC::Pi;
+
+  // ---- constants (run-time inputs of the plugin) ----
+  auto add_constant = [&](const YAML::Node& node, const std::string& name, double value, int kind) {
+    reader.Declare(node, name, kind == COSTATE_CONSTANT_USER ? "constant" : "generated constant");
+    ocp.constant_names.push_back(name);
+    ocp.constant_defaults.push_back(value);
+    ocp.constant_kinds.push_back(kind);
+    ocp.c.emplace_back(name);
+    table[name] = ocp.c.back();
+    return ocp.c.back();
+  };
+  if (YAML::Node cs = root["constants"]) {
+    if (!cs.IsMap()) reader.Fail(cs, "'constants' must be a mapping name: value");
+    for (auto it = cs.begin(); it != cs.end(); ++it) {
+      std::string name = it->first.as<std::string>();
+      add_constant(it->first, name, reader.Number(it->second, "constant '" + name + "'"), COSTATE_CONSTANT_USER);
+    }
+  }
+
+  // ---- domain ----
+  YAML::Node domain = reader.Required(root, "domain", root);
+  if (!domain.IsSequence() || domain.size() != 2) reader.Fail(domain, "'domain' must be [initial, final]");
+  ocp.z_initial = reader.Number(domain[0], "the initial value of the domain");
+  std::string free_name;
+  if (domain[1].IsMap()) {
+    YAML::Node f = domain[1];
+    if (!f["free"]) reader.Fail(f, "a free final value is written {free: NAME, guess: VALUE}");
+    free_name = reader.Scalar(f["free"], "free");
+    if (!f["guess"]) reader.Fail(f, "the free final value '" + free_name + "' needs a guess: {free: " + free_name + ", guess: VALUE}");
+    ocp.z_final = reader.Number(f["guess"], "guess");
+    ocp.free_final = true;
+  } else {
+    ocp.z_final = reader.Number(domain[1], "the final value of the domain");
+  }
+  if (!(ocp.z_final > ocp.z_initial)) reader.Fail(domain, "the domain must have final > initial");
+
+  // ---- data functions ----
+  std::map<std::string, int> data_index;
+  if (YAML::Node ds = root["data"]) {
+    std::vector<std::pair<YAML::Node, std::string>> names;
+    if (ds.IsSequence())
+      for (const auto& n : ds) names.push_back({n, reader.Scalar(n, "a data function name")});
+    else if (ds.IsMap())
+      for (auto it = ds.begin(); it != ds.end(); ++it) names.push_back({it->first, it->first.as<std::string>()});
+    else
+      reader.Fail(ds, "'data' must be a list of names or a mapping name: {file:, interpolation:}");
+    for (auto& [node, name] : names) {
+      reader.Declare(node, name, "data function");
+      if (ocp.free_final) reader.Fail(node, "data function '" + name + "' needs a fixed domain, but the final value is free");
+      data_index[name] = static_cast<int>(ocp.data_names.size());
+      ocp.data_names.push_back(name);
+      ocp.d.emplace_back(name);
+      ocp.dd.emplace_back("d_" + name);
+      ocp.d0.emplace_back(name + "_0");
+      ocp.dN.emplace_back(name + "_N");
+    }
+  }
+
+  // ---- states and controls ----
+  auto read_names = [&](const YAML::Node& list, const std::string& kind) {
+    std::vector<std::pair<YAML::Node, std::string>> out;
+    if (!list.IsSequence()) reader.Fail(list, "'" + kind + "s' must be a list of names");
+    for (const auto& n : list) out.push_back({n, reader.Scalar(n, "a " + kind + " name")});
+    return out;
+  };
+  YAML::Node states_node = reader.Required(root, "states", root);
+  for (auto& [node, name] : read_names(states_node, "state")) {
+    reader.Declare(node, name, "state");
+    ocp.state_names.push_back(name);
+  }
+  if (ocp.state_names.empty()) reader.Fail(states_node, "a model needs at least one state");
+  if (ocp.free_final) {
+    reader.Declare(domain[1]["free"], free_name, "free final value");
+    ocp.state_names.push_back(free_name);
+  }
+  if (YAML::Node cn = root["controls"])
+    for (auto& [node, name] : read_names(cn, "control")) {
+      reader.Declare(node, name, "control");
+      ocp.control_names.push_back(name);
+    }
+  const int n = static_cast<int>(ocp.state_names.size());
+  for (const auto& s : ocp.state_names) {
+    ocp.x.emplace_back(s);
+    ocp.lambda.emplace_back("lambda_" + s);
+    ocp.xdot.emplace_back("der_" + s);
+    ocp.x0.emplace_back(s + "_0");
+    ocp.l0.emplace_back("lambda_" + s + "_0");
+    ocp.xN.emplace_back(s + "_N");
+    ocp.lN.emplace_back("lambda_" + s + "_N");
+    ocp.v.emplace_back("v_" + s);
+  }
+  for (const auto& s : ocp.state_names) ocp.v.emplace_back("v_lambda_" + s);
+  for (const auto& s : ocp.control_names) ocp.u.emplace_back(s);
+
+  Expander expander(reader, ocp, data_index);
+  expander.z_original = GiNaC::realsymbol(ocp.independent);
+  table[ocp.independent] = expander.z_original;
+  for (int i = 0; i < n; ++i) table[ocp.state_names[i]] = ocp.x[i];
+  for (int j = 0; j < ocp.m(); ++j) table[ocp.control_names[j]] = ocp.u[j];
+
+  GiNaC::prototype_table functions = GiNaC::get_default_reader();
+  functions[GiNaC::prototype("der", 1)] = EncodeSerial(RegisteredFunction("der", 1));
+  for (const auto& f : kRegularised)
+    functions[GiNaC::prototype(f.name, f.nargs)] = EncodeSerial(RegisteredFunction(f.name, f.nargs));
+  for (const auto& dname : ocp.data_names)
+    functions[GiNaC::prototype(dname, 1)] = EncodeSerial(RegisteredFunction(dname, 1));
+
+  // Parses one expression node against a symbol table.
+  auto parse_with = [&](const GiNaC::symtab& syms, const YAML::Node& node, const std::string& what) -> ex {
+    if (!node.IsScalar()) reader.Fail(node, what + " must be an expression");
+    std::string text = node.Scalar();
+    if (text.find_first_not_of(" \t\n") == std::string::npos) reader.Fail(node, what + " is empty");
+    ex e;
+    try {
+      GiNaC::parser p(syms, true, functions);
+      e = p(text);
+    } catch (const GiNaC::parse_error& err) {
+      reader.Fail(node, "cannot parse " + what + ": " + CleanGinacMessage(err.what()));
+    } catch (const std::invalid_argument& err) {
+      std::string msg = err.what();
+      auto q1 = msg.find('"'), q2 = msg.rfind('"');
+      if (msg.find("not found") != std::string::npos && q1 != std::string::npos && q2 > q1) {
+        std::string sym = msg.substr(q1 + 1, q2 - q1 - 1);
+        std::vector<std::string> known;
+        for (const auto& kv : syms) known.push_back(kv.first);
+        reader.Fail(node, "unknown symbol '" + sym + "' in " + what + DidYouMean(sym, known));
+      }
+      reader.Fail(node, "cannot parse " + what + ": " + CleanGinacMessage(msg));
+    } catch (const std::exception& err) {
+      reader.Fail(node, "cannot parse " + what + ": " + CleanGinacMessage(err.what()));
+    }
+    return expander.Expand(e, node, what);
+  };
+  auto parse = [&](const YAML::Node& node, const std::string& what) { return parse_with(table, node, what); };
+  auto depends_on_any = [](const ex& e, const std::vector<GiNaC::realsymbol>& syms) -> int {
+    for (size_t i = 0; i < syms.size(); ++i)
+      if (e.has(syms[i])) return static_cast<int>(i);
+    return -1;
+  };
+
+  // ---- definitions (inlined where used) ----
+  if (YAML::Node defs = root["definitions"]) {
+    if (!defs.IsMap()) reader.Fail(defs, "'definitions' must be a mapping name: expression");
+    for (auto it = defs.begin(); it != defs.end(); ++it) {
+      std::string name = it->first.as<std::string>();
+      reader.Declare(it->first, name, "definition");
+      table[name] = parse(it->second, "definition '" + name + "'");
+    }
+  }
+
+  // ---- dynamics: residuals linear in der(x) -> A(x) der(x) + b(x, u) = 0 ----
+  YAML::Node dyn = reader.Required(root, "dynamics", root);
+  std::vector<ex> residuals;
+  std::vector<YAML::Node> residual_nodes;
+  std::vector<std::string> residual_names;
+  if (!dyn.IsMap() || dyn.size() != 1 || !(dyn["ode"] || dyn["implicit"]))
+    reader.Fail(dyn, "'dynamics' must contain exactly one of 'ode:' (x: F, meaning x' = F) or 'implicit:' (a list of residuals with der())");
+  const int n_user = ocp.free_final ? n - 1 : n;
+  if (YAML::Node ode = dyn["ode"]) {
+    if (!ode.IsMap()) reader.Fail(ode, "'ode' must be a mapping state: right-hand side");
+    std::vector<ex> rhs(n_user);
+    std::vector<bool> seen(n_user, false);
+    std::vector<YAML::Node> nodes(n_user);
+    for (auto it = ode.begin(); it != ode.end(); ++it) {
+      std::string name = it->first.as<std::string>();
+      auto pos = std::find(ocp.state_names.begin(), ocp.state_names.begin() + n_user, name);
+      if (pos == ocp.state_names.begin() + n_user)
+        reader.Fail(it->first, "'" + name + "' in 'ode' is not a state" +
+                                   DidYouMean(name, std::vector<std::string>(ocp.state_names.begin(), ocp.state_names.begin() + n_user)));
+      int i = static_cast<int>(pos - ocp.state_names.begin());
+      if (seen[i]) reader.Fail(it->first, "state '" + name + "' has two equations in 'ode'");
+      seen[i] = true;
+      ex f = parse(it->second, "the equation of '" + name + "'");
+      if (depends_on_any(f, ocp.xdot) >= 0)
+        reader.Fail(it->second, "the right-hand side of '" + name + "' contains der(); use 'implicit:' for implicit dynamics");
+      rhs[i] = f;
+      nodes[i] = it->second;
+    }
+    for (int i = 0; i < n_user; ++i) {
+      if (!seen[i]) reader.Fail(ode, "state '" + ocp.state_names[i] + "' has no equation in 'ode'");
+      residuals.push_back(ocp.xdot[i] - rhs[i]);
+      residual_nodes.push_back(nodes[i]);
+      residual_names.push_back("dynamics " + ocp.state_names[i]);
+    }
+  } else {
+    YAML::Node imp = dyn["implicit"];
+    if (!imp.IsSequence()) reader.Fail(imp, "'implicit' must be a list of residuals");
+    if (static_cast<int>(imp.size()) != n_user)
+      reader.Fail(imp, "'implicit' has " + std::to_string(imp.size()) + " residuals but the model has " +
+                           std::to_string(n_user) + " states");
+    for (size_t k = 0; k < imp.size(); ++k) {
+      residuals.push_back(parse(imp[k], "implicit residual " + std::to_string(k + 1)));
+      residual_nodes.push_back(imp[k]);
+      residual_names.push_back("dynamics " + std::to_string(k + 1) + " (line " +
+                               std::to_string(imp[k].Mark().line + 1) + ")");
+    }
+  }
+  ocp.A = GiNaC::matrix(n, n);
+  ocp.b.assign(n, 0);
+  exmap no_rates;
+  for (int i = 0; i < n; ++i) no_rates[ocp.xdot[i]] = 0;
+  std::vector<bool> column_used(n, false);
+  for (int i = 0; i < n_user; ++i) {
+    const ex& r = residuals[i];
+    bool any = false;
+    for (int j = 0; j < n; ++j) {
+      if (!r.has(ocp.xdot[j])) continue;
+      ex a = r.diff(ocp.xdot[j]);
+      if (depends_on_any(a, ocp.xdot) >= 0)
+        reader.Fail(residual_nodes[i], "residual '" + residual_names[i] + "' is not linear in der(" +
+                                           ocp.state_names[j] + "): the dynamics must be A(x) der(x) + b(x, u) = 0");
+      if (depends_on_any(a, ocp.u) >= 0)
+        reader.Fail(residual_nodes[i], "the coefficient of der(" + ocp.state_names[j] + ") in residual '" +
+                                           residual_names[i] + "' depends on a control: A may depend on the states only");
+      ocp.A(i, j) = a;
+      if (!a.is_zero()) any = column_used[j] = true;
+    }
+    if (!any)
+      reader.Fail(residual_nodes[i], "residual '" + residual_names[i] +
+                                         "' contains no der(): algebraic equations (index-1 DAEs) are not supported yet");
+    ocp.b[i] = r.subs(no_rates);
+  }
+  for (int j = 0; j < n_user; ++j)
+    if (!column_used[j]) reader.Fail(dyn, "no residual contains der(" + ocp.state_names[j] + "): A(x) would be singular");
+  ocp.equation_names.clear();
+  for (int j = 0; j < n; ++j) ocp.equation_names.push_back("costate " + ocp.state_names[j]);
+  for (int i = 0; i < n_user; ++i) ocp.equation_names.push_back(residual_names[i]);
+
+  // ---- cost ----
+  ex lagrange = 0, penalty = 0;
+  YAML::Node cost = root["cost"];
+  if (!cost) reader.Fail(root, "missing section 'cost' (lagrange:, initial:, final:)");
+  if (!cost.IsMap()) reader.Fail(cost, "'cost' must be a mapping with lagrange:, initial:, final:");
+  for (auto it = cost.begin(); it != cost.end(); ++it) {
+    std::string key = it->first.as<std::string>();
+    if (key != "lagrange" && key != "initial" && key != "final")
+      reader.Fail(it->first, "unknown cost term '" + key + "'" + DidYouMean(key, {"lagrange", "initial", "final"}));
+  }
+  if (cost["lagrange"]) {
+    lagrange = parse(cost["lagrange"], "the Lagrange cost");
+    if (depends_on_any(lagrange, ocp.xdot) >= 0) reader.Fail(cost["lagrange"], "the Lagrange cost cannot contain der()");
+  }
+  auto endpoint = [&](const char* key, const std::vector<GiNaC::realsymbol>& at, const std::vector<GiNaC::realsymbol>& data_at,
+                      const ex& z_end) -> ex {
+    if (!cost[key]) return 0;
+    ex q = parse(cost[key], std::string("the ") + key + " cost");
+    int j = depends_on_any(q, ocp.u);
+    if (j >= 0) reader.Fail(cost[key], std::string("the ") + key + " cost depends on the control '" + ocp.control_names[j] + "'");
+    if (depends_on_any(q, ocp.xdot) >= 0) reader.Fail(cost[key], std::string("the ") + key + " cost cannot contain der()");
+    exmap to_end;
+    for (int i = 0; i < n; ++i) to_end[ocp.x[i]] = at[i];
+    for (size_t k = 0; k < ocp.d.size(); ++k) to_end[ocp.d[k]] = data_at[k];
+    to_end[expander.z_original] = z_end;
+    return q.subs(to_end);
+  };
+
+  // ---- control bounds (penalties with a closed-form inverse of P') ----
+  struct ControlPenalty { int control; std::string family; ex a, b, eps, tol, P; };
+  std::vector<ControlPenalty> control_penalties;
+  if (YAML::Node cb = root["controls_bounds"]) {
+    if (!cb.IsMap()) reader.Fail(cb, "'controls_bounds' must be a mapping control: {min:, max:, penalty:, epsilon:, tolerance:}");
+    for (auto it = cb.begin(); it != cb.end(); ++it) {
+      std::string name = it->first.as<std::string>();
+      auto pos = std::find(ocp.control_names.begin(), ocp.control_names.end(), name);
+      if (pos == ocp.control_names.end())
+        reader.Fail(it->first, "'" + name + "' in 'controls_bounds' is not a control" + DidYouMean(name, ocp.control_names));
+      YAML::Node spec = it->second;
+      if (!spec.IsMap() || !spec["min"] || !spec["max"])
+        reader.Fail(spec, "the bound of control '" + name + "' needs min: and max:");
+      for (auto k = spec.begin(); k != spec.end(); ++k) {
+        std::string key = k->first.as<std::string>();
+        if (key != "min" && key != "max" && key != "penalty" && key != "epsilon" && key != "tolerance")
+          reader.Fail(k->first, "unknown key '" + key + "' in the bound of '" + name + "'" +
+                                    DidYouMean(key, {"min", "max", "penalty", "epsilon", "tolerance"}));
+      }
+      ControlPenalty p;
+      p.control = static_cast<int>(pos - ocp.control_names.begin());
+      p.family = spec["penalty"] ? reader.Scalar(spec["penalty"], "penalty") : "cos_log";
+      if (p.family != "cos_log" && p.family != "quadratic")
+        reader.Fail(spec["penalty"], "unknown penalty family '" + p.family + "' for a control bound" +
+                                         DidYouMean(p.family, {"cos_log", "quadratic"}) + " (known: cos_log, quadratic)");
+      p.a = parse(spec["min"], "the lower bound of '" + name + "'");
+      p.b = parse(spec["max"], "the upper bound of '" + name + "'");
+      if (depends_on_any(p.a, ocp.u) >= 0 || depends_on_any(p.b, ocp.u) >= 0)
+        reader.Fail(spec, "the bounds of '" + name + "' cannot depend on a control");
+      if (GiNaC::is_a<numeric>(p.a) && GiNaC::is_a<numeric>(p.b) &&
+          !(GiNaC::ex_to<numeric>(p.a) < GiNaC::ex_to<numeric>(p.b)))
+        reader.Fail(spec, "the bound of '" + name + "' has min >= max");
+      double eps = spec["epsilon"] ? reader.Number(spec["epsilon"], "epsilon") : 1e-3;
+      double tol = spec["tolerance"] ? reader.Number(spec["tolerance"], "tolerance") : 1e-2;
+      if (!(eps > 0)) reader.Fail(spec["epsilon"], "epsilon must be positive");
+      if (!(tol > 0 && tol < 1)) reader.Fail(spec["tolerance"], "tolerance must be in (0, 1)");
+      p.eps = add_constant(it->first, name + "_epsilon", eps, COSTATE_CONSTANT_PENALTY);
+      p.tol = add_constant(it->first, name + "_tolerance", tol, COSTATE_CONSTANT_PENALTY);
+      ex P = p.family == "cos_log" ? CosLogBarrier(ocp.u[p.control], p.a, p.b, p.eps, p.tol)
+                                   : QuadraticPenalty(ocp.u[p.control], p.a, p.b, p.eps, p.tol);
+      for (const auto& q : control_penalties)
+        if (q.control == p.control) reader.Fail(it->first, "control '" + name + "' has two bounds");
+      penalty += P;
+      p.P = P;
+      control_penalties.push_back(p);
+    }
+  }
+
+  // ---- path constraints ----
+  if (YAML::Node pc = root["constraints"]) {
+    if (!pc.IsMap()) reader.Fail(pc, "'constraints' must be a mapping name: {expr:, min:, max:, penalty:, epsilon:, tolerance:}");
+    for (auto it = pc.begin(); it != pc.end(); ++it) {
+      std::string name = it->first.as<std::string>();
+      YAML::Node spec = it->second;
+      if (!spec.IsMap() || !spec["expr"]) reader.Fail(spec, "constraint '" + name + "' needs expr: (meaning expr <= 0, or with min:/max:)");
+      for (auto k = spec.begin(); k != spec.end(); ++k) {
+        std::string key = k->first.as<std::string>();
+        if (key != "expr" && key != "min" && key != "max" && key != "penalty" && key != "epsilon" && key != "tolerance")
+          reader.Fail(k->first, "unknown key '" + key + "' in constraint '" + name + "'" +
+                                    DidYouMean(key, {"expr", "min", "max", "penalty", "epsilon", "tolerance"}));
+      }
+      std::string family = spec["penalty"] ? reader.Scalar(spec["penalty"], "penalty") : "exterior";
+      if (family != "exterior" && family != "log_barrier")
+        reader.Fail(spec["penalty"], "unknown penalty family '" + family + "' for a path constraint" +
+                                         DidYouMean(family, {"exterior", "log_barrier"}) + " (known: exterior, log_barrier)");
+      ex e = parse(spec["expr"], "constraint '" + name + "'");
+      if (depends_on_any(e, ocp.xdot) >= 0) reader.Fail(spec["expr"], "constraint '" + name + "' cannot contain der()");
+      double eps = spec["epsilon"] ? reader.Number(spec["epsilon"], "epsilon") : 1e-3;
+      double tol = spec["tolerance"] ? reader.Number(spec["tolerance"], "tolerance") : 1e-2;
+      if (!(eps > 0)) reader.Fail(spec["epsilon"], "epsilon must be positive");
+      if (!(tol > 0)) reader.Fail(spec["tolerance"], "tolerance must be positive");
+      reader.Declare(it->first, name, "constraint");
+      ex ceps = add_constant(it->first, name + "_epsilon", eps, COSTATE_CONSTANT_PENALTY);
+      ex ctol = add_constant(it->first, name + "_tolerance", tol, COSTATE_CONSTANT_PENALTY);
+      std::vector<ex> sides;
+      if (!spec["min"] && !spec["max"]) sides.push_back(e);
+      if (spec["max"]) sides.push_back(e - parse(spec["max"], "the upper limit of '" + name + "'"));
+      if (spec["min"]) sides.push_back(parse(spec["min"], "the lower limit of '" + name + "'") - e);
+      for (const ex& side : sides)
+        penalty += family == "exterior" ? ExteriorPenalty(side, ceps, ctol) : LogBarrier(side, ceps, ctol);
+    }
+  }
+
+  // ---- boundary conditions through maps x_i = L_i(rho), x_f = L_f(rho) (method.md section 1) ----
+  YAML::Node bnode = root["boundary"];
+  GiNaC::symtab boundary_table;  // constants and boundary parameters only
+  for (size_t k = 0; k < ocp.c.size(); ++k) boundary_table[ocp.constant_names[k]] = ocp.c[k];
+  boundary_table["pi"] = GiNaC::Pi;
+  boundary_table["Pi"] = GiNaC::Pi;
+  std::vector<ex> param_guess_named;
+  if (bnode && !bnode.IsMap()) reader.Fail(bnode, "'boundary' must be a mapping with parameters:, initial:, final:, cyclic:");
+  if (bnode)
+    for (auto it = bnode.begin(); it != bnode.end(); ++it) {
+      std::string key = it->first.as<std::string>();
+      if (key != "parameters" && key != "initial" && key != "final" && key != "cyclic")
+        reader.Fail(it->first, "unknown key '" + key + "' in 'boundary'" + DidYouMean(key, {"parameters", "initial", "final", "cyclic"}));
+    }
+  std::vector<YAML::Node> named_param_nodes;
+  if (bnode && bnode["parameters"]) {
+    YAML::Node ps = bnode["parameters"];
+    auto add_param = [&](const YAML::Node& node, const std::string& name, double guess) {
+      reader.Declare(node, name, "boundary parameter");
+      ocp.param_names.push_back(name);
+      ocp.rho.emplace_back(name);
+      boundary_table[name] = ocp.rho.back();
+      param_guess_named.push_back(guess);
+      named_param_nodes.push_back(node);
+      ocp.param_switch.push_back(-1);
+      ocp.param_switch_value.push_back(0);
+    };
+    if (ps.IsSequence())
+      for (const auto& p : ps) add_param(p, reader.Scalar(p, "a boundary parameter name"), 0.0);
+    else if (ps.IsMap())
+      for (auto it = ps.begin(); it != ps.end(); ++it)
+        add_param(it->first, it->first.as<std::string>(), reader.Number(it->second, "the guess of a boundary parameter"));
+    else
+      reader.Fail(ps, "'parameters' must be a list of names or a mapping name: guess");
+  }
+  const int r_named = static_cast<int>(ocp.rho.size());
+  ocp.L_initial.assign(n, GiNaC::ex());
+  ocp.L_final.assign(n, GiNaC::ex());
+  std::vector<bool> cyclic(n, false);
+  std::vector<ex> fixed_initial(n), fixed_final(n);  // maps free of rho, for the default guess
+  auto state_index = [&](const YAML::Node& node, const std::string& name, const std::string& where) {
+    auto pos = std::find(ocp.state_names.begin(), ocp.state_names.end(), name);
+    if (pos == ocp.state_names.end())
+      reader.Fail(node, "'" + name + "' in " + where + " is not a state" + DidYouMean(name, ocp.state_names));
+    return static_cast<int>(pos - ocp.state_names.begin());
+  };
+  auto implicit_param = [&](const std::string& name) {
+    ocp.param_names.push_back(name);
+    ocp.rho.emplace_back(name);
+    ocp.param_switch.push_back(-1);
+    ocp.param_switch_value.push_back(0);
+    return ocp.rho.back();
+  };
+  if (bnode && bnode["cyclic"]) {
+    YAML::Node cy = bnode["cyclic"];
+    if (!cy.IsSequence()) reader.Fail(cy, "'cyclic' must be a list of states");
+    for (const auto& s : cy) {
+      int i = state_index(s, reader.Scalar(s, "a state name"), "'cyclic'");
+      if (cyclic[i]) reader.Fail(s, "state '" + ocp.state_names[i] + "' is listed twice in 'cyclic'");
+      cyclic[i] = true;
+    }
+  }
+  auto read_end = [&](const char* key, std::vector<ex>& L, std::vector<ex>& fixed) {
+    std::vector<bool> nodes(n, false);  // which states this end gives
+    if (!bnode || !bnode[key]) return nodes;
+    YAML::Node end = bnode[key];
+    if (!end.IsMap()) reader.Fail(end, std::string("'") + key + "' must be a mapping state: value");
+    for (auto it = end.begin(); it != end.end(); ++it) {
+      std::string name = it->first.as<std::string>();
+      int i = state_index(it->first, name, std::string("'") + key + "'");
+      if (cyclic[i]) reader.Fail(it->first, "state '" + name + "' is cyclic and cannot also be given at the " + key + " end");
+      if (nodes[i]) reader.Fail(it->first, "state '" + name + "' is given twice at the " + key + " end");
+      nodes[i] = true;
+      YAML::Node value = it->second;
+      if (value.IsMap()) {  // switchable: {value: expr, switch: NAME, default: fixed|free}
+        if (!value["value"] || !value["switch"])
+          reader.Fail(value, "a switchable condition is written {value: EXPR, switch: NAME, default: fixed|free}");
+        std::string sw = reader.Scalar(value["switch"], "switch");
+        std::string def = value["default"] ? reader.Scalar(value["default"], "default") : "fixed";
+        if (def != "fixed" && def != "free") reader.Fail(value["default"], "the default of a switch is 'fixed' or 'free'");
+        ex target = parse_with(boundary_table, value["value"], "the " + std::string(key) + " value of '" + name + "'");
+        add_constant(value["switch"], sw, def == "fixed" ? 1.0 : 0.0, COSTATE_CONSTANT_SWITCH);
+        boundary_table[sw] = ocp.c.back();
+        L[i] = implicit_param(name + "_" + key);
+        ocp.param_switch.back() = static_cast<int>(ocp.c.size()) - 1;
+        ocp.param_switch_value.back() = target;
+        fixed[i] = target;
+      } else {
+        L[i] = parse_with(boundary_table, value, "the " + std::string(key) + " value of '" + name + "'");
+        if (depends_on_any(L[i], ocp.rho) < 0) fixed[i] = L[i];
+      }
+    }
+    return nodes;
+  };
+  std::vector<bool> initial_nodes = read_end("initial", ocp.L_initial, fixed_initial);
+  std::vector<bool> final_nodes = read_end("final", ocp.L_final, fixed_final);
+  for (int i = 0; i < n; ++i) {
+    if (cyclic[i]) {
+      ocp.L_initial[i] = ocp.L_final[i] = implicit_param(ocp.state_names[i] + "_cyclic");
+      continue;
+    }
+    if (ocp.L_initial[i].is_equal(GiNaC::ex()) && !initial_nodes[i]) ocp.L_initial[i] = implicit_param(ocp.state_names[i] + "_initial");
+    if (ocp.L_final[i].is_equal(GiNaC::ex()) && !final_nodes[i]) ocp.L_final[i] = implicit_param(ocp.state_names[i] + "_final");
+  }
+  for (int j = 0; j < r_named; ++j) {
+    bool used = false;
+    for (int i = 0; i < n; ++i) used = used || ocp.L_initial[i].has(ocp.rho[j]) || ocp.L_final[i].has(ocp.rho[j]);
+    if (!used) reader.Fail(named_param_nodes[j], "boundary parameter '" + ocp.param_names[j] + "' appears in no boundary map");
+  }
+  for (const auto& name : ocp.param_names)
+    if (std::count(ocp.param_names.begin(), ocp.param_names.end(), name) > 1)
+      reader.Fail(bnode, "boundary parameter name '" + name + "' is generated twice; rename the parameter");
+
+  // ---- initial guess ----
+  YAML::Node guess = root["guess"];
+  if (guess && !guess.IsMap()) reader.Fail(guess, "'guess' must be a mapping with states:, costates:, controls:");
+  exmap z_guess_map;  // guesses are written in the original independent variable
+  if (ocp.free_final) z_guess_map[expander.z_original] = ocp.z_initial + ocp.z * (ocp.z_final - ocp.z_initial);
+  else z_guess_map[expander.z_original] = ocp.z;
+  std::vector<ex> xg(n), lg(n, 0), ug(ocp.m(), 0);
+  for (int i = 0; i < n; ++i) {
+    // Default: the straight line between fixed ends, else the fixed end, else zero.
+    bool fi = !fixed_initial[i].is_equal(GiNaC::ex()), ff = !fixed_final[i].is_equal(GiNaC::ex());
+    ex frac = (expander.z_original - ocp.z_initial) / (ocp.z_final - ocp.z_initial);
+    if (fi && ff) xg[i] = fixed_initial[i] + (fixed_final[i] - fixed_initial[i]) * frac;
+    else if (fi) xg[i] = fixed_initial[i];
+    else if (ff) xg[i] = fixed_final[i];
+    else xg[i] = 0;
+  }
+  if (ocp.free_final) xg[n - 1] = ocp.z_final;
+  for (const auto& p : control_penalties) ug[p.control] = (p.a + p.b) / 2;
+  GiNaC::symtab guess_table;
+  for (size_t k = 0; k < ocp.c.size(); ++k) guess_table[ocp.constant_names[k]] = ocp.c[k];
+  guess_table[ocp.independent] = expander.z_original;
+  guess_table["pi"] = GiNaC::Pi;
+  guess_table["Pi"] = GiNaC::Pi;
+  auto read_guess = [&](const char* key, const std::vector<std::string>& names, std::vector<ex>& out) {
+    if (!guess || !guess[key]) return;
+    YAML::Node g = guess[key];
+    if (!g.IsMap()) reader.Fail(g, std::string("'guess: ") + key + "' must be a mapping name: expression");
+    for (auto it = g.begin(); it != g.end(); ++it) {
+      std::string name = it->first.as<std::string>();
+      auto pos = std::find(names.begin(), names.end(), name);
+      if (pos == names.end())
+        reader.Fail(it->first, "'" + name + "' in 'guess: " + key + "' is not one of the " + key + DidYouMean(name, names));
+      out[pos - names.begin()] = parse_with(guess_table, it->second, std::string("the guess of '") + name + "'");
+    }
+  };
+  if (guess)
+    for (auto it = guess.begin(); it != guess.end(); ++it) {
+      std::string key = it->first.as<std::string>();
+      if (key != "states" && key != "costates" && key != "controls" && key != "parameters")
+        reader.Fail(it->first, "unknown key '" + key + "' in 'guess'" + DidYouMean(key, {"states", "costates", "controls", "parameters"}));
+    }
+  read_guess("states", ocp.state_names, xg);
+  read_guess("costates", ocp.state_names, lg);
+  read_guess("controls", ocp.control_names, ug);
+  if (guess && guess["parameters"]) {
+    std::vector<std::string> named(ocp.param_names.begin(), ocp.param_names.begin() + r_named);
+    std::vector<ex> pg(param_guess_named.begin(), param_guess_named.end());
+    read_guess("parameters", named, pg);
+    for (int j = 0; j < r_named; ++j) param_guess_named[j] = pg[j];
+  }
+  for (int i = 0; i < n; ++i) ocp.y_guess.push_back(xg[i].subs(z_guess_map));
+  for (int i = 0; i < n; ++i) ocp.y_guess.push_back(lg[i].subs(z_guess_map));
+  for (int j = 0; j < ocp.m(); ++j) ocp.u_guess.push_back(ug[j].subs(z_guess_map));
+  for (int j = 0; j < ocp.r(); ++j) {
+    if (j < r_named) { ocp.param_guess.push_back(param_guess_named[j]); continue; }
+    // An implicit parameter is the value of one state at one end: guess it from the guessed end state.
+    ex guess_j = 0;
+    for (int i = 0; i < n && guess_j.is_zero(); ++i) {
+      if (ocp.L_initial[i].is_equal(ocp.rho[j])) guess_j = ocp.x0[i];
+      else if (ocp.L_final[i].is_equal(ocp.rho[j])) guess_j = ocp.xN[i];
+    }
+    ocp.param_guess.push_back(guess_j);
+  }
+
+  // ---- the free final value: rescale to [0, 1] (method.md section 2) ----
+  ex scale = 1;
+  exmap z_map;
+  if (ocp.free_final) {
+    scale = ocp.x[n - 1] - ocp.z_initial;
+    z_map[expander.z_original] = ocp.z_initial + ocp.z * scale;
+    ocp.A(n - 1, n - 1) = 1;  // z_f' = 0
+    ocp.b[n - 1] = 0;
+    ocp.equation_names.push_back("dynamics " + ocp.state_names[n - 1] + " (constant)");
+  } else {
+    z_map[expander.z_original] = ocp.z;
+  }
+  for (int i = 0; i < n_user; ++i) {
+    for (int j = 0; j < n; ++j) ocp.A(i, j) = ocp.A(i, j).subs(z_map);
+    ocp.b[i] = (scale * ocp.b[i]).subs(z_map);
+  }
+  ocp.lagrange = (scale * (lagrange + penalty)).subs(z_map);
+  ocp.penalty = (scale * penalty).subs(z_map);
+  ocp.q_initial = endpoint("initial", ocp.x0, ocp.d0, ocp.z_initial);
+  ocp.q_final = endpoint("final", ocp.xN, ocp.dN, ocp.free_final ? ex(ocp.xN[n - 1]) : ex(ocp.z_final));
+
+  // Control penalties recorded for the closed-form elimination (DeriveConditions).
+  for (const auto& p : control_penalties) {
+    Ocp::ControlBound bound;
+    bound.control = p.control;
+    bound.inverse = [family = p.family, a = p.a.subs(z_map), b = p.b.subs(z_map), eps = p.eps,
+                     tol = p.tol](const ex& r) {
+      return family == "cos_log" ? CosLogInverse(r, a, b, eps, tol) : QuadraticInverse(r, a, b, eps, tol);
+    };
+    bound.derivative = p.P.diff(ocp.u[p.control]).subs(z_map);
+    bound.scale = scale;
+    ocp.control_bounds.push_back(bound);
+  }
+
+  ocp.boundary_names.clear();
+  for (int i = 0; i < n; ++i) ocp.boundary_names.push_back("initial " + ocp.state_names[i]);
+  for (int i = 0; i < n; ++i) ocp.boundary_names.push_back("final " + ocp.state_names[i]);
+  for (int j = 0; j < ocp.r(); ++j)
+    ocp.boundary_names.push_back((ocp.param_switch[j] >= 0 ? "switchable " : "transversality ") + ocp.param_names[j]);
+  return ocp;
+}
+
+}  // namespace costate::symbolic

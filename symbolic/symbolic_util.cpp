@@ -1,0 +1,92 @@
+#include "symbolic_util.hpp"
+
+#include <algorithm>
+#include <cstdint>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include "costate/symbolic/generator.hpp"
+
+namespace costate::symbolic {
+
+namespace {
+int EditDistance(const std::string& a, const std::string& b) {
+  std::vector<int> row(b.size() + 1);
+  for (size_t j = 0; j <= b.size(); ++j) row[j] = static_cast<int>(j);
+  for (size_t i = 1; i <= a.size(); ++i) {
+    int diagonal = row[0];
+    row[0] = static_cast<int>(i);
+    for (size_t j = 1; j <= b.size(); ++j) {
+      int up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diagonal = up;
+    }
+  }
+  return row[b.size()];
+}
+}  // namespace
+
+std::string DidYouMean(const std::string& word, const std::vector<std::string>& candidates) {
+  int best = 1 << 30;
+  std::vector<std::string> nearest;
+  for (const auto& c : candidates) {
+    int d = EditDistance(word, c);
+    if (d < best) {
+      best = d;
+      nearest = {c};
+    } else if (d == best && std::find(nearest.begin(), nearest.end(), c) == nearest.end()) {
+      nearest.push_back(c);
+    }
+  }
+  int limit = std::max(1, static_cast<int>(word.size()) / 3);
+  if (nearest.empty() || best > limit) return "";
+  std::string s = " (did you mean ";
+  for (size_t i = 0; i < nearest.size() && i < 3; ++i) s += (i ? " or '" : "'") + nearest[i] + "'";
+  return s + "?)";
+}
+
+std::string CleanGinacMessage(const std::string& what) {
+  std::string s = what;
+  auto colon = s.find("column ");
+  if (s.rfind("GiNaC: parse error", 0) == 0 && colon != std::string::npos) {
+    auto after = s.find(": ", colon);
+    if (after != std::string::npos) s = s.substr(after + 2);
+  }
+  auto bracket = s.find("\n[");
+  if (bracket != std::string::npos) s = s.substr(0, bracket);
+  while (!s.empty() && (s.back() == '\n' || s.back() == ' ')) s.pop_back();
+  return s;
+}
+
+std::string HashHex(const std::string& bytes) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (unsigned char ch : bytes) {
+    h ^= ch;
+    h *= 1099511628211ull;
+  }
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
+
+std::string ReadFileOrThrow(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ModelError(path, 0, 0, "cannot open the model file");
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+ModelError::ModelError(const std::string& file, int line, int column, const std::string& message)
+    : std::runtime_error(file + (line > 0 ? ":" + std::to_string(line) + ":" + std::to_string(column) : std::string()) +
+                         ": error: " + message),
+      file_(file), line_(line), column_(column), message_(message) {}
+
+const char* const kGeneratorVersion = "costate-gen 0.1.0";
+
+std::string ModelHash(const std::string& model_path) {
+  return HashHex(std::string(kGeneratorVersion) + '\0' + ReadFileOrThrow(model_path));
+}
+
+}  // namespace costate::symbolic

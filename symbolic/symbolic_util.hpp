@@ -1,0 +1,21 @@
+// Small helpers shared by the symbolic sources (not installed).
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace costate::symbolic {
+
+// " (did you mean 'mass'?)" for the nearest candidates by edit distance, or "" if none is close.
+std::string DidYouMean(const std::string& word, const std::vector<std::string>& candidates);
+
+// GiNaC's parser messages carry a "GiNaC: parse error at line 0, column 0:" prefix and a
+// "[function(file:line)]" suffix; keep the part a model author can use.
+std::string CleanGinacMessage(const std::string& what);
+
+// FNV-1a, 64 bit, as 16 hex digits: a cache key, not a cryptographic hash.
+std::string HashHex(const std::string& bytes);
+
+std::string ReadFileOrThrow(const std::string& path);
+
+}  // namespace costate::symbolic
