@@ -17,6 +17,7 @@ endif()
 
 option(COSTATE_BUILD_TESTS "Build the Catch2 test suite" ON)
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(CostateModel)
 
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(GINAC REQUIRED IMPORTED_TARGET ginac)

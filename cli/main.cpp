@@ -1,0 +1,75 @@
+// The `costate` command: gen, build, solve, plot. Exit codes: 0 converged (or done), 1 not
+// converged (files still written), 2 bad input.
+#include <cstdlib>
+#include <cstring>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "commands.hpp"
+
+namespace {
+
+const char* const kUsage = R"(costate: optimal control by the indirect method.
+
+usage:
+  costate gen MODEL.yaml -o DIR          write the generated C++ of a model (and a Makefile) to DIR
+  costate build MODEL.yaml [--force]     generate and compile the plugin into the cache, print its path
+  costate solve MODEL.yaml [options]     solve the optimal control problem
+  costate plot OUTDIR                    draw PNG plots of OUTDIR/solution.csv
+  costate --help | --version
+
+solve options:
+  --mesh N                 uniform mesh of N intervals (default: the model file's mesh)
+  --set NAME=VALUE         override a constant (also penalty epsilon/tolerance and switches); repeatable
+  --data NAME=FILE         table of a data function (CSV z,value); repeatable
+  --interpolation KIND     linear (default) or spline, for --data tables
+  --guess FILE             start from an earlier solution.csv (any mesh)
+  --tol T                  Newton tolerance on the scaled correction (default 1e-10)
+  --max-iterations K       Newton iteration limit per solve (default 200)
+  --continuation NAME=A:B  replace the model's continuation by one phase blending NAME from A to B;
+                           repeatable (all in one phase)
+  --no-continuation        solve once at the constants' values, ignoring the model's continuation
+  --restricted             the restricted acceptance test theta <= 1 - lambda/4
+  -o, --output OUTDIR      where to write results (default: out/<model name>)
+  --force                  overwrite an OUTDIR that already holds results
+  --quiet                  do not print the iteration table
+  --cache DIR              plugin cache directory (default: $COSTATE_CACHE_DIR or ~/.cache/costate)
+
+files written by solve:
+  OUTDIR/solution.csv            independent variable, states, costates lambda_<state>, controls (at nodes)
+  OUTDIR/solution_midpoints.csv  controls at the mesh midpoints, where they are computed
+  OUTDIR/summary.json            status, message, objective and its parts, parameters, sensitivities,
+                                 iterations per continuation step, residual, timings, solver options
+  OUTDIR/iterations.log          the Newton iteration tables
+
+exit codes:
+  0  converged          1  not converged (the last iterate is still written)          2  bad input
+)";
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<std::string> args(argv + 1, argv + argc);
+  if (args.empty() || args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
+    std::cout << kUsage;
+    return args.empty() ? 2 : 0;
+  }
+  if (args[0] == "--version") {
+    std::cout << "costate " << COSTATE_VERSION << "\n";
+    return 0;
+  }
+  const std::string command = args[0];
+  args.erase(args.begin());
+  try {
+    if (command == "gen") return costate::cli::Gen(args);
+    if (command == "build") return costate::cli::Build(args);
+    if (command == "solve") return costate::cli::Solve(args);
+    if (command == "plot") return costate::cli::Plot(args);
+  } catch (const std::exception& e) {
+    std::cerr << "costate " << command << ": " << e.what() << "\n";
+    return 2;
+  }
+  std::cerr << "costate: unknown command '" << command << "' (gen, build, solve, plot; see costate --help)\n";
+  return 2;
+}

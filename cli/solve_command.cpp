@@ -1,0 +1,392 @@
+// `costate solve`: model file -> cached plugin -> discretisation -> (continuation +) Newton -> files.
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <sstream>
+
+#include "commands.hpp"
+#include "costate/discretisation.hpp"
+#include "costate/errors.hpp"
+#include "costate/newton/continuation.hpp"
+#include "costate/newton/newton_solver.hpp"
+#include "costate/symbolic/generator.hpp"
+#include "json_writer.hpp"
+
+namespace costate::cli {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// Writes to two streams (the terminal and the iteration log).
+class TeeBuffer : public std::streambuf {
+ public:
+  TeeBuffer(std::streambuf* a, std::streambuf* b) : a_(a), b_(b) {}
+
+ protected:
+  int overflow(int ch) override {
+    if (ch == EOF) return !EOF;
+    if (a_) a_->sputc(static_cast<char>(ch));
+    if (b_) b_->sputc(static_cast<char>(ch));
+    return ch;
+  }
+  int sync() override {
+    if (a_) a_->pubsync();
+    if (b_) b_->pubsync();
+    return 0;
+  }
+
+ private:
+  std::streambuf* a_;
+  std::streambuf* b_;
+};
+
+struct SolveArgs {
+  std::string model;
+  int mesh = 0;
+  std::vector<std::pair<std::string, double>> set;
+  std::vector<std::pair<std::string, std::string>> data;
+  std::string interpolation = "linear";
+  std::string guess;
+  double tol = 1e-10;
+  int max_iterations = 200;
+  std::vector<ContinuationParameter> continuation;
+  bool no_continuation = false;
+  bool restricted = false;
+  std::string output;
+  bool force = false;
+  bool quiet = false;
+  std::string cache;
+};
+
+[[noreturn]] void BadArgument(const std::string& message) { throw InputError(message); }
+
+double ParseDouble(const std::string& text, const std::string& what) {
+  char* end = nullptr;
+  double v = std::strtod(text.c_str(), &end);
+  if (text.empty() || *end != '\0' || !std::isfinite(v)) BadArgument(what + ": '" + text + "' is not a number");
+  return v;
+}
+
+std::pair<std::string, std::string> SplitAssignment(const std::string& text, const std::string& option) {
+  auto eq = text.find('=');
+  if (eq == std::string::npos || eq == 0 || eq + 1 == text.size())
+    BadArgument(option + " expects NAME=VALUE, got '" + text + "'");
+  return {text.substr(0, eq), text.substr(eq + 1)};
+}
+
+SolveArgs ParseSolveArgs(const std::vector<std::string>& args) {
+  SolveArgs a;
+  for (size_t i = 0; i < args.size(); ++i) {
+    const std::string& arg = args[i];
+    auto value = [&]() -> const std::string& {
+      if (i + 1 >= args.size()) BadArgument("option " + arg + " needs a value");
+      return args[++i];
+    };
+    if (arg == "--mesh") {
+      double n = ParseDouble(value(), "--mesh");
+      if (n < 1 || n != std::floor(n)) BadArgument("--mesh needs a positive number of intervals");
+      a.mesh = static_cast<int>(n);
+    } else if (arg == "--set") {
+      auto [name, v] = SplitAssignment(value(), "--set");
+      a.set.push_back({name, ParseDouble(v, "--set " + name)});
+    } else if (arg == "--data") {
+      a.data.push_back(SplitAssignment(value(), "--data"));
+    } else if (arg == "--interpolation") {
+      a.interpolation = value();
+    } else if (arg == "--guess") {
+      a.guess = value();
+    } else if (arg == "--tol") {
+      a.tol = ParseDouble(value(), "--tol");
+      if (!(a.tol > 0)) BadArgument("--tol must be positive");
+    } else if (arg == "--max-iterations") {
+      double k = ParseDouble(value(), "--max-iterations");
+      if (k < 1 || k != std::floor(k)) BadArgument("--max-iterations needs a positive integer");
+      a.max_iterations = static_cast<int>(k);
+    } else if (arg == "--continuation") {
+      auto [name, range] = SplitAssignment(value(), "--continuation");
+      auto colon = range.find(':');
+      if (colon == std::string::npos) BadArgument("--continuation expects NAME=START:END, got '" + name + "=" + range + "'");
+      ContinuationParameter p;
+      p.name = name;
+      p.start = ParseDouble(range.substr(0, colon), "--continuation start");
+      p.end = ParseDouble(range.substr(colon + 1), "--continuation end");
+      if (p.start > 0 && p.end > 0 && std::max(p.start, p.end) >= 10 * std::min(p.start, p.end)) p.blend = Blend::kGeometric;
+      a.continuation.push_back(p);
+    } else if (arg == "--no-continuation") {
+      a.no_continuation = true;
+    } else if (arg == "--restricted") {
+      a.restricted = true;
+    } else if (arg == "-o" || arg == "--output") {
+      a.output = value();
+    } else if (arg == "--force") {
+      a.force = true;
+    } else if (arg == "--quiet") {
+      a.quiet = true;
+    } else if (arg == "--cache") {
+      a.cache = value();
+    } else if (!arg.empty() && arg[0] == '-') {
+      BadArgument("unknown option '" + arg + "' (see costate --help)");
+    } else if (a.model.empty()) {
+      a.model = arg;
+    } else {
+      BadArgument("unexpected argument '" + arg + "': solve takes one model file");
+    }
+  }
+  if (a.model.empty()) BadArgument("solve needs a model file: costate solve MODEL.yaml");
+  return a;
+}
+
+MeshSpec ToMeshSpec(const symbolic::MeshSetting& s, int override_intervals) {
+  MeshSpec spec;
+  spec.intervals = override_intervals > 0 ? override_intervals : s.intervals;
+  spec.grading = s.grading;
+  spec.grading_ends = GradingEndsFromString(s.grading_ends);
+  if (override_intervals <= 0)
+    for (const auto& seg : s.segments) {
+      MeshSegment m;
+      m.to = seg.to;
+      m.intervals = seg.intervals;
+      m.grading = seg.grading;
+      m.grading_ends = GradingEndsFromString(seg.grading_ends);
+      spec.segments.push_back(m);
+    }
+  return spec;
+}
+
+bool OutputHoldsResults(const fs::path& dir) {
+  for (const char* f : {"solution.csv", "summary.json", "solution_midpoints.csv", "iterations.log"})
+    if (fs::exists(dir / f)) return true;
+  return false;
+}
+
+bool SamePath(const fs::path& a, const fs::path& b) {
+  std::error_code ec;
+  return fs::exists(a) && fs::exists(b) && fs::equivalent(a, b, ec);
+}
+
+}  // namespace
+
+int Solve(const std::vector<std::string>& raw_args) {
+  using Clock = std::chrono::steady_clock;
+  const auto start = Clock::now();
+  SolveArgs args;
+  try {
+    args = ParseSolveArgs(raw_args);
+  } catch (const InputError& e) {
+    std::cerr << "costate solve: " << e.what() << "\n";
+    return kExitBadInput;
+  }
+  if (!fs::exists(args.model)) {
+    std::cerr << "costate solve: " << args.model << ": error: no such model file\n";
+    return kExitBadInput;
+  }
+
+  symbolic::ModelSettings settings;
+  symbolic::BuildResult build;
+  std::unique_ptr<Discretisation> disc;
+  std::vector<double> z;
+  fs::path outdir;
+  try {
+    settings = symbolic::ReadSettings(args.model);
+    outdir = args.output.empty() ? fs::path("out") / settings.name : fs::path(args.output);
+    if (OutputHoldsResults(outdir) && !args.force) {
+      std::cerr << "costate solve: " << outdir.string()
+                << " already holds results; choose another -o OUTDIR or pass --force to overwrite\n";
+      return kExitBadInput;
+    }
+    if (!args.guess.empty() && SamePath(args.guess, outdir / "solution.csv")) {
+      std::cerr << "costate solve: the guess " << args.guess << " would be overwritten by the results; copy it or choose another -o OUTDIR\n";
+      return kExitBadInput;
+    }
+    symbolic::BuildOptions build_options;
+    build_options.cache_dir = args.cache;
+    build = symbolic::BuildPlugin(args.model, build_options);
+    if (!args.quiet)
+      std::cout << "model " << build.model_name << " (hash " << build.hash << "): "
+                << (build.from_cache ? "plugin from cache" : "generated and compiled") << "\n";
+    Problem problem = Problem::Load(build.plugin_path, build.hash);
+
+    // Data tables: the model file's defaults (relative to it), then --data.
+    std::map<std::string, std::pair<std::string, std::string>> tables;  // name -> (file, interpolation)
+    for (const auto& d : settings.data)
+      if (!d.file.empty())
+        tables[d.name] = {(fs::path(args.model).parent_path() / d.file).string(), d.interpolation.empty() ? "linear" : d.interpolation};
+    for (const auto& [name, file] : args.data) tables[name] = {file, args.interpolation};
+    Discretisation::DataTables data;
+    for (const auto& [name, spec] : tables) {
+      if (!fs::exists(spec.first)) throw InputError("data file " + spec.first + " for data function '" + name + "' does not exist");
+      DataTableOptions options;
+      options.interpolation = InterpolationFromString(spec.second);
+      data.emplace(name, DataTable::FromCsv(spec.first, options));
+    }
+
+    Mesh mesh = Mesh::Build(ToMeshSpec(settings.mesh, args.mesh), problem.MeshBegin(), problem.MeshEnd());
+    disc = std::make_unique<Discretisation>(problem, mesh, std::move(data));
+    for (const auto& [name, value] : args.set) disc->SetConstant(name, value);
+
+    if (args.guess.empty()) {
+      z = disc->InitialGuess();
+    } else {
+      if (!fs::exists(args.guess)) throw InputError("guess file " + args.guess + " does not exist");
+      std::vector<std::string> notes;
+      Solution previous = Solution::ReadCsv(args.guess, disc->GetProblem(), &notes);
+      z = disc->UnknownsFrom(previous, &notes);
+      if (!args.quiet)
+        for (const auto& note : notes) std::cout << "guess: " << note << "\n";
+    }
+    MassMatrixCheck mass = disc->CheckMassMatrix(z.data());
+    if (!mass.ok) throw InputError(mass.message);
+  } catch (const symbolic::ModelError& e) {
+    std::cerr << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "costate solve: " << e.what() << "\n";
+    return kExitBadInput;
+  }
+  const double setup_seconds = std::chrono::duration<double>(Clock::now() - start).count();
+
+  // ---- solve: continuation phases (model file or command line), then the final constants ----
+  std::error_code ec;
+  fs::create_directories(outdir, ec);
+  if (ec) {
+    std::cerr << "costate solve: cannot create " << outdir.string() << ": " << ec.message() << "\n";
+    return kExitBadInput;
+  }
+  std::ofstream log_file(outdir / "iterations.log");
+  TeeBuffer tee(args.quiet ? nullptr : std::cout.rdbuf(), log_file.rdbuf());
+  std::ostream log(&tee);
+
+  NewtonOptions options;
+  options.tolerance = args.tol;
+  options.max_iterations = args.max_iterations;
+  options.restricted = args.restricted;
+  options.print_level = 1;
+  options.log = &log;
+  NewtonSolver solver(options);
+  NewtonSummary last;
+
+  std::vector<ContinuationPhase> phases;
+  if (!args.continuation.empty()) {
+    phases.push_back({"command line", args.continuation});
+  } else if (!args.no_continuation) {
+    for (const auto& p : settings.continuation) {
+      ContinuationPhase phase;
+      phase.name = p.name;
+      for (const auto& b : p.blends) {
+        ContinuationParameter cp;
+        cp.name = b.constant;
+        cp.start = b.start;
+        cp.end = b.end;
+        cp.blend = b.geometric ? Blend::kGeometric : Blend::kLinear;
+        phase.parameters.push_back(cp);
+      }
+      phases.push_back(phase);
+    }
+  }
+  const auto solve_start = Clock::now();
+  bool converged = false;
+  std::string message;
+  ContinuationSummary continuation;
+  if (!phases.empty()) {
+    ContinuationOptions copt;
+    copt.print_level = 1;
+    copt.log = &log;
+    ContinuationCallbacks callbacks;
+    callbacks.set_parameter = [&](const std::string& name, double value, std::string* why) {
+      try {
+        disc->SetConstant(name, value);
+        return true;
+      } catch (const std::exception& e) {
+        *why = e.what();
+        return false;
+      }
+    };
+    callbacks.solve_from = NewtonSolveFrom(&solver, disc.get(), &last);
+    continuation = RunContinuation(copt, phases, callbacks, &z);
+    converged = continuation.Completed() && last.Converged();
+    message = continuation.Completed() ? last.message : continuation.message;
+  } else {
+    last = solver.Solve(*disc, &z);
+    converged = last.Converged();
+    message = last.message;
+  }
+  const double solve_seconds = std::chrono::duration<double>(Clock::now() - solve_start).count();
+  log << (converged ? "converged: " : "NOT converged: ") << message << "\n";
+  log.flush();
+
+  // ---- results: always written, also for a failed solve (the last iterate) ----
+  Solution solution;
+  ObjectiveValue objective;
+  std::vector<double> sensitivity;
+  EvalStatus st = disc->MakeSolution(z.data(), &solution);
+  if (st.ok()) solution.WriteCsv((outdir / "solution.csv").string(), (outdir / "solution_midpoints.csv").string());
+  EvalStatus obj_status = disc->Objective(z.data(), &objective);
+  EvalStatus sens_status = converged ? disc->Sensitivity(z.data(), &sensitivity) : EvalStatus{};
+
+  const Problem& problem = disc->GetProblem();
+  JsonWriter j;
+  j.BeginObject();
+  j.Field("status", converged ? "converged" : "not converged");
+  j.Field("newton_status", ToString(last.status));
+  j.Field("message", converged ? std::string("converged") : message);
+  j.BeginObject("model").Field("name", problem.Name()).Field("file", args.model).Field("hash", problem.Hash())
+      .Field("plugin", build.plugin_path).EndObject();
+  j.BeginObject("objective");
+  if (obj_status.ok())
+    j.Field("total", objective.total).Field("integral", objective.integral).Field("penalty", objective.penalty)
+        .Field("initial", objective.initial).Field("final", objective.final_value);
+  else
+    j.Field("error", obj_status.message);
+  j.EndObject();
+  if (problem.FreeFinal()) j.Field("final_value_of_" + problem.Independent(), z[disc->NodeOffset(disc->NumIntervals()) + problem.NumStates() - 1]);
+  j.BeginObject("parameters");
+  for (int k = 0; k < problem.NumParams(); ++k) j.Field(problem.ParamNames()[k], z[disc->ParamOffset() + k]);
+  j.EndObject();
+  j.BeginObject("constants");
+  for (int k = 0; k < problem.NumConstants(); ++k) j.Field(problem.Constants()[k].name, disc->Constants()[k]);
+  j.EndObject();
+  j.BeginObject("sensitivity_dJ_dc");
+  if (sens_status.ok())
+    for (size_t k = 0; k < sensitivity.size(); ++k) j.Field(problem.Constants()[k].name, sensitivity[k]);
+  j.EndObject();
+  j.BeginObject("mesh").Field("intervals", disc->NumIntervals()).Field("unknowns", disc->Size())
+      .Field("jacobian_nonzeros", disc->JacobianPattern().nnz()).EndObject();
+  j.BeginObject("newton")
+      .Field("iterations", last.iterations)
+      .Field("jacobian_evaluations", last.jacobian_evaluations)
+      .Field("residual_evaluations", last.residual_evaluations)
+      .Field("final_scaled_correction", last.final_scaled_correction)
+      .Field("final_scaled_residual", last.final_scaled_residual)
+      .EndObject();
+  j.BeginArray("continuation");
+  for (const auto& s : continuation.steps)
+    j.BeginObject().Field("phase", continuation.phases.size() > static_cast<size_t>(s.phase) ? continuation.phases[s.phase].name : "")
+        .Field("s", s.s).Field("converged", s.converged).Field("iterations", s.iterations).EndObject();
+  j.EndArray();
+  j.Field("total_newton_iterations", phases.empty() ? last.iterations : continuation.total_iterations);
+  j.BeginObject("solver").Field("name", "newton").Field("linear_solver", last.linear_solver);
+  j.BeginObject("options").Field("tolerance", options.tolerance).Field("max_iterations", options.max_iterations)
+      .Field("lambda_min", options.lambda_min).Field("relaxed_acceptance", options.relaxed_acceptance)
+      .Field("restricted", options.restricted).EndObject();
+  j.EndObject();
+  j.BeginObject("timings_seconds").Field("setup", setup_seconds).Field("generate", build.generate_seconds)
+      .Field("compile", build.compile_seconds).Field("solve", solve_seconds)
+      .Field("evaluation", last.timings.evaluation).Field("factorisation", last.timings.factorisation)
+      .Field("linear_solve", last.timings.solve).EndObject();
+  j.EndObject();
+  std::ofstream(outdir / "summary.json") << j.str();
+
+  if (!args.quiet) {
+    if (obj_status.ok()) std::cout << "objective " << objective.total << " (penalty part " << objective.penalty << ")\n";
+    std::cout << "results in " << outdir.string() << "/ (solution.csv, summary.json, iterations.log)\n";
+  }
+  if (!st.ok()) std::cerr << "costate solve: could not write the solution: " << st.message << "\n";
+  if (!converged) std::cerr << "costate solve: not converged: " << message << "\n";
+  return converged ? kExitConverged : kExitNotConverged;
+}
+
+}  // namespace costate::cli
