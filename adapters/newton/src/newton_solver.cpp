@@ -195,7 +195,7 @@ void PrintRow(std::ostream& out, const NewtonIterationRecord& r) {
   out << line;
 }
 
-void PrintTrial(std::ostream& out, double lambda, double theta, double mu_prime, double bound,
+void PrintTrial(std::ostream& out, double lambda, double theta, double bound, double mu_prime,
                 const char* verdict) {
   char line[160];
   std::snprintf(line, sizeof line, "      trial lambda %9.3e  theta %10.3e  bound %10.3e  mu' %10.3e  %s\n",
@@ -276,6 +276,8 @@ bool NewtonOptions::IsValid(std::string* why) const {
     out << "NewtonOptions::relaxed_acceptance must be at least 1, got " << relaxed_acceptance;
   } else if (!(large_residual_threshold >= 0.0)) {
     out << "NewtonOptions::large_residual_threshold must be non-negative, got " << large_residual_threshold;
+  } else if (relaxed_step_limit < 0) {
+    out << "NewtonOptions::relaxed_step_limit must be non-negative, got " << relaxed_step_limit;
   } else if (print_level < 0 || print_level > 2) {
     out << "NewtonOptions::print_level must be 0, 1 or 2, got " << print_level;
   } else {
@@ -475,6 +477,7 @@ NewtonSummary NewtonSolver::Solve(NonlinearSystem& system, double* z_out) {
 
   bool have_previous = false;
   double lambda_previous = 1.0;
+  int consecutive_relaxed = 0;  // steps in a row accepted only by the relaxed test
   auto write_back = [&]() { std::copy(z.begin(), z.end(), z_out); };
 
   // Solves J_k x = -rhs into x (copying rhs). False with a message on failure.
@@ -596,7 +599,9 @@ NewtonSummary NewtonSolver::Solve(NonlinearSystem& system, double* z_out) {
     // Relaxed acceptance far from the solution (the paper's C >> 1), Deuflhard's C = 1 near it.
     const double measure =
         opt.relaxation_measure == RelaxationMeasure::kScaledResidual ? record.scaled_residual : norm_dz;
-    const double acceptance = measure > opt.large_residual_threshold ? opt.relaxed_acceptance : 1.0;
+    const double acceptance = measure > opt.large_residual_threshold && consecutive_relaxed < opt.relaxed_step_limit
+                                  ? opt.relaxed_acceptance
+                                  : 1.0;
     record.acceptance_factor = acceptance;
 
     // ---- Steps 3-5: trial points until one passes the monotonicity test.
@@ -712,6 +717,9 @@ NewtonSummary NewtonSolver::Solve(NonlinearSystem& system, double* z_out) {
     summary.final_scaled_correction = norm_dzbar;
     summary.final_scaled_residual = ScaledResidual(f, row_scale);
 
+    const double strict_bound = opt.restricted ? 1.0 - 0.25 * lambda : 1.0 - 0.5 * lambda;
+    record.relaxed = theta > strict_bound;
+    consecutive_relaxed = record.relaxed ? consecutive_relaxed + 1 : 0;
     record.damping = lambda;
     record.contraction = theta;
     record.corrected_damping = mu_prime;

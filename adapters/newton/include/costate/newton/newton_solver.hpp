@@ -92,6 +92,11 @@ struct NewtonOptions {
   // size of the unknowns themselves.
   double large_residual_threshold = 1.0;
   RelaxationMeasure relaxation_measure = RelaxationMeasure::kScaledResidual;
+  // Safeguard of the relaxed test: at most this many consecutive steps may be accepted only thanks
+  // to C > 1 (theta above the strict bound); then C = 1 is enforced until a step passes the strict
+  // test. Without it C >> 1 accepts a Newton cycle forever (atan's 2-cycle has theta = 1 and a
+  // predicted damping of 1). 0 disables the relaxed test altogether.
+  int relaxed_step_limit = 5;
   // Restricted monotonicity test theta <= C (1 - lambda/4) instead of C (1 - lambda/2)
   // (Deuflhard's "restricted" variant; C as above).
   bool restricted = false;
@@ -131,6 +136,7 @@ struct NewtonIterationRecord {
   double corrected_damping = 0.0;      // mu' of the accepted trial; NaN if not computed
   double contraction = 0.0;            // theta_k = ||dZbar|| / ||dZ||; NaN if not computed
   double acceptance_factor = 1.0;      // C used in the acceptance test
+  bool relaxed = false;                // accepted only thanks to C > 1 (theta above the strict bound)
   int trials = 0;                      // trial points evaluated in this iteration
   double time = 0.0;                   // seconds since Solve started, at the end of this step
 };
