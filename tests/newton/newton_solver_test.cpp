@@ -186,6 +186,32 @@ TEST_CASE("a far start needs damping and still converges", "[newton]") {
   for (const auto& r : summary.history) smallest = std::min(smallest, r.damping);
   CHECK(smallest < 1.0);
   CHECK(summary.history.back().damping == 1.0);
+  // Far away the relaxed test (C = 10) accepted a step the strict test would have refused;
+  // near the solution C = 1.
+  CHECK(summary.history.front().acceptance_factor == 10.0);
+  CHECK(summary.history.front().relaxed);
+  CHECK(summary.history.front().contraction > 1.0);
+  CHECK(summary.history.back().acceptance_factor == 1.0);
+}
+
+TEST_CASE("a cautious first damping is raised by the larger-step retry", "[newton]") {
+  BratuSystem bratu(30, 2.0);
+  NewtonOptions options;
+  options.initial_damping = 0.01;  // Deuflhard's choice for highly nonlinear problems
+  options.print_level = 2;
+  std::ostringstream log;
+  options.log = &log;
+  std::vector<double> u;
+  NewtonSummary summary = costate::SolveNewton(options, bratu, &u);
+  INFO(log.str());
+  REQUIRE(summary.Converged());
+  CHECK(summary.history[0].predicted_damping == 0.01);
+  CHECK(summary.larger_step_retries >= 1);
+  CHECK(summary.history[0].damping > 0.04);  // mu' >= 4 lambda triggered the retry
+  CHECK(summary.history[0].trials == 2);
+  CHECK_THAT(log.str(), Catch::Contains("accepted, retry larger"));
+  NewtonSummary plain = costate::SolveNewton(NewtonOptions(), bratu, &u);
+  CHECK(plain.Converged());
 }
 
 TEST_CASE("the relaxed-step limit breaks the atan Newton cycle", "[newton]") {
@@ -218,8 +244,8 @@ TEST_CASE("iterates are invariant under F -> S F for a constant non-singular S",
   ScaledSystem scaled(&base, MixingMatrix(12));
   NewtonOptions options;
   options.record_iterates = true;
-  SECTION("relaxed regime chosen on the correction: fully invariant") {
-    options.relaxation_measure = costate::RelaxationMeasure::kScaledCorrection;
+  SECTION("default options (relaxed regime chosen on the correction)") {
+    CHECK(options.relaxation_measure == costate::RelaxationMeasure::kScaledCorrection);
   }
   SECTION("strict test everywhere (C = 1)") { options.relaxed_acceptance = 1.0; }
 
@@ -249,13 +275,14 @@ TEST_CASE("iterates are invariant under F -> S F for a constant non-singular S",
   }
 }
 
-TEST_CASE("row scaling leaves the default (residual-measured) method invariant too", "[newton]") {
+TEST_CASE("row scaling leaves the residual-measured variant invariant too", "[newton]") {
   // The scaled residual divides each row by its Jacobian row maximum, so a diagonal S cancels.
   ArctanSystem base(8);
   std::vector<double> s(64, 0.0);
   for (int i = 0; i < 8; ++i) s[i * 8 + i] = std::pow(10.0, i - 4);
   ScaledSystem scaled(&base, s);
   NewtonOptions options;
+  options.relaxation_measure = costate::RelaxationMeasure::kScaledResidual;
   options.record_iterates = true;
   std::vector<double> z1(8, 20.0), z2(8, 20.0);
   NewtonSummary a = costate::SolveNewton(options, base, &z1);

@@ -250,7 +250,7 @@ const char* ToString(RelaxationMeasure measure) {
 }
 
 bool FromString(const std::string& name, RelaxationMeasure* measure) {
-  for (RelaxationMeasure m : {RelaxationMeasure::kScaledResidual, RelaxationMeasure::kScaledCorrection}) {
+  for (RelaxationMeasure m : {RelaxationMeasure::kScaledCorrection, RelaxationMeasure::kScaledResidual}) {
     if (EqualsIgnoringCase(name, ToString(m))) {
       *measure = m;
       return true;

@@ -4,7 +4,7 @@
 // Problems", section 3.3) with the relaxed acceptance test of the paper (seed section 3.3): every
 // decision is taken on Newton corrections J^{-1} F measured in a scaled norm of the unknowns, never
 // on the residual F itself, so the iterates do not change when F is multiplied by a constant
-// non-singular matrix (the residual only selects the relaxed regime, see RelaxationMeasure).
+// non-singular matrix (with the default RelaxationMeasure).
 //
 //   costate::NewtonOptions options;          // documented defaults below
 //   options.log = &std::cout;                // iteration table
@@ -55,15 +55,17 @@ bool FromString(const std::string& name, NewtonStatus* status);
 const char* Describe(NewtonStatus status);
 
 // What decides whether the iterate is still "far" from the solution, where the acceptance test is
-// relaxed by NewtonOptions::relaxed_acceptance (the paper's C >> 1).
+// relaxed by NewtonOptions::relaxed_acceptance (the paper's C >> 1: "while the residual is large").
 enum class RelaxationMeasure {
-  // The scaled residual of the current iterate (NewtonSummary::final_scaled_residual explains the
-  // scaling), as in the paper. Multiplying F by a matrix changes this measure, so the switch between
-  // regimes is the one decision that is not affine invariant.
-  kScaledResidual,
-  // The scaled Newton correction ||dZ||: an affine-invariant estimate of the distance to the
-  // solution, which keeps the whole method affine invariant.
+  // The residual in Deuflhard's natural level, ||J_k^{-1} F(Z^k)|| = ||dZ^k|| (the default): an
+  // affine-invariant estimate of the distance to the solution, so the whole method stays affine
+  // invariant.
   kScaledCorrection,
+  // The row-scaled residual max_i |F_i| / max_j (|J_ij| w_j) (NewtonSummary::final_scaled_residual).
+  // Invariant under row scaling only, not under a general F -> S F. On a fine mesh the rows of J carry
+  // 1/h^2 while J^{-1} is O(1), so this measure is tiny even far from the solution (Bratu with
+  // 120000 nodes: 1e-7 at a start 393 scaled units away) and the relaxation rarely engages.
+  kScaledResidual,
 };
 const char* ToString(RelaxationMeasure measure);
 bool FromString(const std::string& name, RelaxationMeasure* measure);
@@ -84,14 +86,14 @@ struct NewtonOptions {
   // corrected damping then grows it back within one or two trials.
   double initial_damping = 1.0;
   // C of the acceptance test theta <= C (1 - lambda/2) while the iterate is far from the solution
-  // (measure above large_residual_threshold). The paper's remedy for stagnation of the monotonicity
-  // test at large residuals; 1 recovers Deuflhard's test everywhere.
+  // (relaxation measure above large_residual_threshold). The paper's remedy for stagnation of the
+  // monotonicity test at large residuals; 1 recovers Deuflhard's test everywhere.
   double relaxed_acceptance = 10.0;
   // Above this value of the relaxation measure the acceptance test uses C = relaxed_acceptance,
   // at or below it C = 1. Both measures are relative (dimensionless): 1 means corrections of the
-  // size of the unknowns themselves.
+  // size of the unknowns themselves (or of their thresholds, for unknowns near zero).
   double large_residual_threshold = 1.0;
-  RelaxationMeasure relaxation_measure = RelaxationMeasure::kScaledResidual;
+  RelaxationMeasure relaxation_measure = RelaxationMeasure::kScaledCorrection;
   // Safeguard of the relaxed test: at most this many consecutive steps may be accepted only thanks
   // to C > 1 (theta above the strict bound); then C = 1 is enforced until a step passes the strict
   // test. Without it C >> 1 accepts a Newton cycle forever (atan's 2-cycle has theta = 1 and a
