@@ -119,7 +119,8 @@ struct NewtonOptions {
   std::ostream* log = nullptr;
   // Keep a copy of every iterate Z^0, Z^1, ... in NewtonSummary::iterates (tests, debugging).
   bool record_iterates = false;
-  // Called after every accepted step; returning false stops with kInterrupted (e.g. a Ctrl-C flag).
+  // Called after every accepted step that does not end the solve (so a converged run is never
+  // reported as interrupted); returning false stops with kInterrupted (e.g. a Ctrl-C flag).
   // An exception thrown by the callback also stops with kInterrupted and its message.
   std::function<bool(const NewtonIterationRecord&)> iteration_callback;
 
