@@ -2,3 +2,20 @@
 add_library(costate_abi INTERFACE)
 target_include_directories(costate_abi INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
 add_library(costate::abi ALIAS costate_abi)
+
+# Eigen stays out of the public headers (dense work inside the discretisation and data tables).
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+
+add_library(costate_plugin
+  src/csv.cpp
+  src/data_table.cpp
+  src/did_you_mean.cpp
+  src/discretisation.cpp
+  src/loader.cpp
+  src/mesh.cpp
+  src/problem.cpp
+  src/solution.cpp)
+add_library(costate::plugin ALIAS costate_plugin)
+target_include_directories(costate_plugin PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(costate_plugin PUBLIC costate::abi ${CMAKE_DL_LIBS} PRIVATE Eigen3::Eigen)
+target_compile_options(costate_plugin PRIVATE -Wall -Wextra)

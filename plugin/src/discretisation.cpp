@@ -1,0 +1,968 @@
+#include "costate/discretisation.hpp"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <numeric>
+#include <stdexcept>
+#include <utility>
+
+#include "costate/did_you_mean.hpp"
+#include "costate/errors.hpp"
+
+namespace costate {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+std::string Num(double v) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.6g", v);
+  return buffer;
+}
+
+int FirstNonFinite(const double* v, int n) {
+  for (int i = 0; i < n; ++i)
+    if (!std::isfinite(v[i])) return i;
+  return -1;
+}
+
+double MaxAbs(const double* v, int n) {
+  double a = 0.0;
+  for (int i = 0; i < n; ++i) a = std::max(a, std::fabs(v[i]));
+  return a;
+}
+
+// The common check after every evaluator call (plugin convention: 0 ok, >0 recoverable, <0
+// unrecoverable; a non-finite output is recoverable). `name_of(entry)` returns the row's name and
+// an optional detail ("eval_dn_dy, d/d lambda_x"), `where()` the mesh point; both are only called
+// on failure, so the hot path formats no strings.
+template <class NameOf, class Where>
+EvalStatus CheckOutput(int rc, const double* out, int count, const char* fn, const NameOf& name_of, const Where& where) {
+  const int bad = FirstNonFinite(out, count);
+  if (rc == 0 && bad < 0) return {};
+  EvalStatus st;
+  if (rc < 0) {
+    st.code = rc;
+    st.message = std::string(fn) + " failed with code " + std::to_string(rc) + where() + " (unrecoverable)";
+    return st;
+  }
+  st.code = rc > 0 ? rc : COSTATE_NONFINITE;
+  if (bad >= 0) {
+    const std::pair<std::string, std::string> name = name_of(bad);
+    st.message = "non-finite value in " + name.first + where() + (name.second.empty() ? "" : " (" + name.second + ")");
+  } else {
+    st.message = std::string(fn) + " reported a recoverable failure (code " + std::to_string(rc) + ")" + where();
+  }
+  return st;
+}
+
+EvalStatus Failure(int code, std::string message) {
+  EvalStatus st;
+  st.code = code;
+  st.message = std::move(message);
+  return st;
+}
+
+}  // namespace
+
+// Per-evaluation buffers, sized once (a per-thread copy will make interval evaluation parallel).
+struct Discretisation::Workspace {
+  std::vector<double> ybar, delta, u, u_trial, g, g_trial, du, zeros_u, guess;
+  std::vector<double> mv, dmv, dndy, dndu, dgdy, dgdu, block_m, block_d, out;
+  Eigen::MatrixXd G, B;
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> dudy;
+  Eigen::FullPivLU<Eigen::MatrixXd> lu;
+  costate_point point{};
+  double zbar = 0.0, h = 0.0;
+};
+
+Discretisation::Discretisation(Problem problem, Mesh mesh, DataTables data, DiscretisationOptions options)
+    : problem_(std::move(problem)), mesh_(std::move(mesh)), data_(std::move(data)), options_(options) {
+  n_ = problem_.NumStates();
+  ny_ = 2 * n_;
+  m_ = problem_.NumControls();
+  r_ = problem_.NumParams();
+  nd_ = problem_.NumData();
+  nc_ = problem_.NumConstants();
+  const int intervals = mesh_.Intervals();
+  size_ = ny_ * (intervals + 1) + r_;
+  constants_ = problem_.DefaultConstants();
+
+  const double begin = problem_.MeshBegin(), end = problem_.MeshEnd();
+  const double tol = 1e-12 * std::max({std::fabs(begin), std::fabs(end), end - begin});
+  if (std::fabs(mesh_.Begin() - begin) > tol || std::fabs(mesh_.End() - end) > tol)
+    throw InputError("the mesh spans [" + Num(mesh_.Begin()) + ", " + Num(mesh_.End()) + "] but model '" +
+                     problem_.Name() + "' is posed on [" + Num(begin) + ", " + Num(end) + "]" +
+                     (problem_.FreeFinal() ? " (free final value: the normalised domain)" : ""));
+  if (options_.control_max_iterations < 1 || !(options_.control_tolerance > 0.0) || !(options_.scaling_threshold > 0.0))
+    throw std::invalid_argument("DiscretisationOptions: control_max_iterations >= 1, control_tolerance > 0 and "
+                                "scaling_threshold > 0 are required");
+  CheckDataTables();
+  EvaluateData();
+  warm_u_.assign(static_cast<size_t>(intervals) * m_, kNaN);
+  threshold_y_.assign(ny_, options_.scaling_threshold);
+  threshold_rho_.assign(r_, options_.scaling_threshold);
+
+  ws_ = std::make_unique<Workspace>();
+  Workspace& ws = *ws_;
+  ws.ybar.resize(ny_);
+  ws.delta.resize(ny_);
+  ws.u.resize(m_);
+  ws.u_trial.resize(m_);
+  ws.g.resize(m_);
+  ws.g_trial.resize(m_);
+  ws.du.resize(m_);
+  ws.zeros_u.assign(m_, 0.0);
+  ws.guess.resize(ny_ + m_);
+  ws.mv.resize(problem_.Pattern(Block::kM).nnz());
+  ws.dmv.resize(problem_.Pattern(Block::kDMvDy).nnz());
+  ws.dndy.resize(problem_.Pattern(Block::kDnDy).nnz());
+  ws.dndu.resize(problem_.Pattern(Block::kDnDu).nnz());
+  ws.dgdy.resize(problem_.Pattern(Block::kDgDy).nnz());
+  ws.dgdu.resize(problem_.Pattern(Block::kDgDu).nnz());
+  const int bc_nnz = std::max({problem_.Pattern(Block::kBcY0).nnz(), problem_.Pattern(Block::kBcYN).nnz(),
+                               problem_.Pattern(Block::kBcRho).nnz(), problem_.Pattern(Block::kA).nnz()});
+  ws.out.resize(std::max({bc_nnz, nc_, 2, ny_ + r_}));
+  ws.G.resize(m_, m_);
+  ws.B.resize(m_, ny_);
+  ws.dudy.resize(m_, ny_);
+  BuildPattern();
+  ws.block_m.resize(nnz_block_);
+  ws.block_d.resize(nnz_block_);
+}
+
+Discretisation::~Discretisation() = default;
+
+// ---------------------------------------------------------------------------------------------
+// Setup.
+
+void Discretisation::CheckDataTables() const {
+  for (const auto& entry : data_) {
+    if (problem_.FindData(entry.first) < 0)
+      throw InputError("a table is given for unknown data function '" + entry.first + "' of model '" +
+                       problem_.Name() + "'" + Suggestion(entry.first, problem_.DataNames()));
+  }
+  for (const std::string& name : problem_.DataNames()) {
+    const auto it = data_.find(name);
+    if (it == data_.end())
+      throw InputError("no table for data function '" + name + "' of model '" + problem_.Name() + "'");
+    const DataTable& t = it->second;
+    if (!t.Covers(mesh_.Begin()) || !t.Covers(mesh_.End()))
+      throw InputError("the table for data function '" + name + "' (" + t.Origin() + ") covers [" + Num(t.Begin()) +
+                       ", " + Num(t.End()) + "] but the mesh spans [" + Num(mesh_.Begin()) + ", " + Num(mesh_.End()) + "]");
+  }
+}
+
+void Discretisation::EvaluateData() {
+  const int intervals = mesh_.Intervals();
+  d_node_.assign(static_cast<size_t>(intervals + 1) * nd_, 0.0);
+  dd_node_.assign(d_node_.size(), 0.0);
+  d_mid_.assign(static_cast<size_t>(intervals) * nd_, 0.0);
+  dd_mid_.assign(d_mid_.size(), 0.0);
+  for (int j = 0; j < nd_; ++j) {
+    const DataTable& t = data_.at(problem_.DataNames()[j]);
+    for (int k = 0; k <= intervals; ++k) t.Evaluate(mesh_.Node(k), &d_node_[k * nd_ + j], &dd_node_[k * nd_ + j]);
+    for (int k = 0; k < intervals; ++k) t.Evaluate(mesh_.Midpoint(k), &d_mid_[k * nd_ + j], &dd_mid_[k * nd_ + j]);
+  }
+}
+
+void Discretisation::BuildPattern() {
+  const BlockPattern& pm = problem_.Pattern(Block::kM);
+  const BlockPattern& pdmv = problem_.Pattern(Block::kDMvDy);
+  const BlockPattern& pdndy = problem_.Pattern(Block::kDnDy);
+  const BlockPattern& pdndu = problem_.Pattern(Block::kDnDu);
+  const BlockPattern& pdgdy = problem_.Pattern(Block::kDgDy);
+  const BlockPattern& pdgdu = problem_.Pattern(Block::kDgDu);
+
+  // The local block pattern P: the union of M and D = d(Mv)/dy + dn/dy + dn/du du/dy, both blocks
+  // of an interval share it (method.md section 3). Marked densely at setup only.
+  std::vector<int> mark(static_cast<size_t>(ny_) * ny_, -1);
+  auto add = [&](int r, int c) { mark[static_cast<size_t>(c) * ny_ + r] = 1; };
+  for (int e = 0; e < pm.nnz(); ++e) add(pm.row[e], pm.col[e]);
+  for (int e = 0; e < pdmv.nnz(); ++e) add(pdmv.row[e], pdmv.col[e]);
+  for (int e = 0; e < pdndy.nnz(); ++e) add(pdndy.row[e], pdndy.col[e]);
+
+  // Structure of du/dy = -(dg/du)^{-1} dg/dy. After permutations dg/du is block diagonal over the
+  // connected components of its bipartite row/column graph, and so is its inverse (with the roles
+  // of rows and columns exchanged): (dg/du)^{-1}_{l,i} can be non-zero only when control l and
+  // control equation i are in one component. A superset, exact for the usual diagonal dg/du.
+  std::vector<std::vector<int>> dudy_cols(m_);
+  if (m_ > 0) {
+    std::vector<int> parent(2 * m_);
+    std::iota(parent.begin(), parent.end(), 0);
+    auto find = [&](int a) {
+      while (parent[a] != a) a = parent[a] = parent[parent[a]];
+      return a;
+    };
+    for (int e = 0; e < pdgdu.nnz(); ++e) parent[find(pdgdu.row[e])] = find(m_ + pdgdu.col[e]);
+    std::vector<std::vector<int>> dgdy_row_cols(m_);
+    for (int e = 0; e < pdgdy.nnz(); ++e) dgdy_row_cols[pdgdy.row[e]].push_back(pdgdy.col[e]);
+    for (int l = 0; l < m_; ++l) {
+      std::vector<char> used(ny_, 0);
+      for (int i = 0; i < m_; ++i) {
+        if (find(i) != find(m_ + l)) continue;
+        for (int j : dgdy_row_cols[i]) used[j] = 1;
+      }
+      for (int j = 0; j < ny_; ++j)
+        if (used[j]) dudy_cols[l].push_back(j);
+    }
+    for (int e = 0; e < pdndu.nnz(); ++e)
+      for (int j : dudy_cols[pdndu.col[e]]) add(pdndu.row[e], j);
+  }
+
+  nnz_block_ = 0;
+  block_row_.clear();
+  block_col_.clear();
+  std::vector<int> block_col_ptr(ny_ + 1, 0);
+  for (int c = 0; c < ny_; ++c) {
+    for (int r = 0; r < ny_; ++r) {
+      int& slot = mark[static_cast<size_t>(c) * ny_ + r];
+      if (slot < 0) continue;
+      slot = nnz_block_++;
+      block_row_.push_back(r);
+      block_col_.push_back(c);
+    }
+    block_col_ptr[c + 1] = nnz_block_;
+  }
+  auto local = [&](int r, int c) { return mark[static_cast<size_t>(c) * ny_ + r]; };
+  m_to_block_.resize(pm.nnz());
+  for (int e = 0; e < pm.nnz(); ++e) m_to_block_[e] = local(pm.row[e], pm.col[e]);
+  dmv_to_block_.resize(pdmv.nnz());
+  for (int e = 0; e < pdmv.nnz(); ++e) dmv_to_block_[e] = local(pdmv.row[e], pdmv.col[e]);
+  dndy_to_block_.resize(pdndy.nnz());
+  for (int e = 0; e < pdndy.nnz(); ++e) dndy_to_block_[e] = local(pdndy.row[e], pdndy.col[e]);
+  prod_entry_.clear();
+  prod_dudy_.clear();
+  prod_pos_.clear();
+  for (int e = 0; e < pdndu.nnz(); ++e) {
+    const int l = pdndu.col[e];
+    for (int j : dudy_cols[l]) {
+      prod_entry_.push_back(e);
+      prod_dudy_.push_back(l * ny_ + j);
+      prod_pos_.push_back(local(pdndu.row[e], j));
+    }
+  }
+
+  // Global CSC. Column j of y_k holds, in increasing row order: the right block of interval k-1,
+  // the left block of interval k, then the boundary rows (y_0 and y_N only); rho columns hold
+  // boundary rows only. Rows of interval k start at k * 2n, boundary rows at N * 2n.
+  const BlockPattern& pb0 = problem_.Pattern(Block::kBcY0);
+  const BlockPattern& pbN = problem_.Pattern(Block::kBcYN);
+  const BlockPattern& pbr = problem_.Pattern(Block::kBcRho);
+  const int intervals = mesh_.Intervals();
+  const int bc_row0 = intervals * ny_;
+  pattern_ = SparsePattern();
+  pattern_.rows = pattern_.cols = size_;
+  pattern_.col_ptr.reserve(size_ + 1);
+  pattern_.col_ptr.push_back(0);
+  left_to_global_.assign(static_cast<size_t>(intervals) * nnz_block_, -1);
+  right_to_global_.assign(static_cast<size_t>(intervals) * nnz_block_, -1);
+  bc_y0_to_global_.assign(pb0.nnz(), -1);
+  bc_yN_to_global_.assign(pbN.nnz(), -1);
+  bc_rho_to_global_.assign(pbr.nnz(), -1);
+  int pos = 0;
+  for (int k = 0; k <= intervals; ++k) {
+    for (int j = 0; j < ny_; ++j) {
+      if (k >= 1) {
+        for (int p = block_col_ptr[j]; p < block_col_ptr[j + 1]; ++p) {
+          pattern_.row_index.push_back((k - 1) * ny_ + block_row_[p]);
+          right_to_global_[static_cast<size_t>(k - 1) * nnz_block_ + p] = pos++;
+        }
+      }
+      if (k < intervals) {
+        for (int p = block_col_ptr[j]; p < block_col_ptr[j + 1]; ++p) {
+          pattern_.row_index.push_back(k * ny_ + block_row_[p]);
+          left_to_global_[static_cast<size_t>(k) * nnz_block_ + p] = pos++;
+        }
+      }
+      if (k == 0) {
+        for (int e = pb0.col_ptr[j]; e < pb0.col_ptr[j + 1]; ++e) {
+          pattern_.row_index.push_back(bc_row0 + pb0.row[e]);
+          bc_y0_to_global_[e] = pos++;
+        }
+      }
+      if (k == intervals) {
+        for (int e = pbN.col_ptr[j]; e < pbN.col_ptr[j + 1]; ++e) {
+          pattern_.row_index.push_back(bc_row0 + pbN.row[e]);
+          bc_yN_to_global_[e] = pos++;
+        }
+      }
+      pattern_.col_ptr.push_back(pos);
+    }
+  }
+  for (int j = 0; j < r_; ++j) {
+    for (int e = pbr.col_ptr[j]; e < pbr.col_ptr[j + 1]; ++e) {
+      pattern_.row_index.push_back(bc_row0 + pbr.row[e]);
+      bc_rho_to_global_[e] = pos++;
+    }
+    pattern_.col_ptr.push_back(pos);
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Names.
+
+std::string Discretisation::PointLabel(double z) const {
+  return (problem_.FreeFinal() ? "normalised " : "") + problem_.Independent() + " = " + Num(z);
+}
+
+namespace {
+std::string YName(const Problem& p, int j) {
+  return j < p.NumStates() ? p.StateNames()[j] : p.CostateNames()[j - p.NumStates()];
+}
+}  // namespace
+
+std::string Discretisation::UnknownName(int i) const {
+  if (i < 0 || i >= size_) throw std::out_of_range("UnknownName: index " + std::to_string(i) + " of " + std::to_string(size_));
+  if (i >= ParamOffset()) return "rho " + problem_.ParamNames()[i - ParamOffset()];
+  const int k = i / ny_, j = i % ny_;
+  return YName(problem_, j) + " at node " + std::to_string(k) + " (" + PointLabel(mesh_.Node(k)) + ")";
+}
+
+std::string Discretisation::EquationName(int i) const {
+  if (i < 0 || i >= size_) throw std::out_of_range("EquationName: index " + std::to_string(i) + " of " + std::to_string(size_));
+  const int bc_row0 = mesh_.Intervals() * ny_;
+  if (i >= bc_row0) return "boundary condition '" + problem_.BoundaryNames()[i - bc_row0] + "'";
+  const int k = i / ny_, j = i % ny_;
+  return problem_.EquationNames()[j] + ", interval " + std::to_string(k) + " (" + PointLabel(mesh_.Midpoint(k)) + ")";
+}
+
+void Discretisation::ScalingThresholds(double* threshold) const {
+  for (int k = 0; k <= mesh_.Intervals(); ++k) std::copy(threshold_y_.begin(), threshold_y_.end(), threshold + k * ny_);
+  std::copy(threshold_rho_.begin(), threshold_rho_.end(), threshold + ParamOffset());
+}
+
+void Discretisation::SetScalingThreshold(double threshold) {
+  if (!(threshold > 0.0) || !std::isfinite(threshold)) throw std::invalid_argument("SetScalingThreshold: must be > 0");
+  threshold_y_.assign(ny_, threshold);
+  threshold_rho_.assign(r_, threshold);
+}
+
+void Discretisation::SetScalingThresholds(const std::vector<double>& y, const std::vector<double>& rho) {
+  if (static_cast<int>(y.size()) != ny_ || static_cast<int>(rho.size()) != r_)
+    throw std::invalid_argument("SetScalingThresholds: expected " + std::to_string(ny_) + " + " + std::to_string(r_) + " values");
+  for (double t : y)
+    if (!(t > 0.0)) throw std::invalid_argument("SetScalingThresholds: thresholds must be > 0");
+  for (double t : rho)
+    if (!(t > 0.0)) throw std::invalid_argument("SetScalingThresholds: thresholds must be > 0");
+  threshold_y_ = y;
+  threshold_rho_ = rho;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Inputs.
+
+void Discretisation::SetConstant(const std::string& name, double value) { SetConstant(problem_.ConstantIndex(name), value); }
+
+void Discretisation::SetConstant(int index, double value) {
+  if (index < 0 || index >= nc_)
+    throw std::out_of_range("SetConstant: index " + std::to_string(index) + " of " + std::to_string(nc_) + " constants");
+  if (!std::isfinite(value))
+    throw InputError("constant '" + problem_.Constants()[index].name + "' must be finite (got " + Num(value) + ")");
+  constants_[index] = value;
+}
+
+double Discretisation::Constant(const std::string& name) const { return constants_[problem_.ConstantIndex(name)]; }
+
+void Discretisation::SetConstants(const std::vector<double>& values) {
+  if (static_cast<int>(values.size()) != nc_)
+    throw std::invalid_argument("SetConstants: expected " + std::to_string(nc_) + " values, got " + std::to_string(values.size()));
+  for (int i = 0; i < nc_; ++i) SetConstant(i, values[i]);
+}
+
+void Discretisation::ResetConstants() { constants_ = problem_.DefaultConstants(); }
+
+void Discretisation::SetData(const std::string& name, DataTable table) {
+  problem_.DataIndex(name);  // throws with "did you mean"
+  DataTables updated = data_;
+  updated.erase(name);
+  updated.emplace(name, std::move(table));
+  std::swap(data_, updated);
+  try {
+    CheckDataTables();
+  } catch (...) {
+    std::swap(data_, updated);
+    throw;
+  }
+  EvaluateData();
+}
+
+void Discretisation::SetControlWarmStart(const std::vector<double>& u) {
+  if (u.size() != warm_u_.size())
+    throw std::invalid_argument("SetControlWarmStart: expected " + std::to_string(warm_u_.size()) + " values");
+  warm_u_ = u;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Evaluation.
+
+EvalStatus Discretisation::GuessAt(double z, const double* d, const double* dd, double* out, const std::string& where) {
+  costate_point p{};
+  p.z = z;
+  p.c = constants_.data();
+  p.d = d;
+  p.dd = dd;
+  const int rc = problem_.Model().eval_guess(&p, out);
+  return CheckOutput(
+      rc, out, ny_ + m_, "eval_guess",
+      [&](int e) {
+        return std::make_pair(e < ny_ ? "the guess of " + YName(problem_, e)
+                                      : "the guess of control '" + problem_.ControlNames()[e - ny_] + "'",
+                              std::string());
+      },
+      [&] { return where; });
+}
+
+EvalStatus Discretisation::ParamGuess(const double* y0, const double* yN, double* rho) {
+  if (r_ == 0) return {};
+  costate_boundary_point bp{};
+  bp.y0 = y0;
+  bp.yN = yN;
+  bp.c = constants_.data();
+  const int rc = problem_.Model().eval_param_guess(&bp, rho);
+  return CheckOutput(
+      rc, rho, r_, "eval_param_guess",
+      [&](int e) { return std::make_pair("the guess of rho '" + problem_.ParamNames()[e] + "'", std::string()); },
+      [] { return std::string(); });
+}
+
+EvalStatus Discretisation::SolveControls(int k, Workspace& ws) {
+  const costate_model& model = problem_.Model();
+  costate_point& p = ws.point;
+  double* warm = warm_u_.data() + static_cast<size_t>(k) * m_;
+  auto where = [&] { return " on interval " + std::to_string(k) + " (" + PointLabel(ws.zbar) + ")"; };
+  auto control_name = [&](int e) {
+    return std::make_pair("control '" + problem_.ControlNames()[e] + "'", std::string("eval_u_closed"));
+  };
+  auto g_name = [&](int e) {
+    return std::make_pair("the control equation of '" + problem_.ControlNames()[e] + "'", std::string("eval_g"));
+  };
+
+  if (problem_.GetControlMode() == ControlMode::kClosedForm) {
+    p.u = nullptr;
+    const int rc = model.eval_u_closed(&p, ws.u.data());
+    EvalStatus st = CheckOutput(rc, ws.u.data(), m_, "eval_u_closed", control_name, where);
+    p.u = ws.u.data();
+    if (st.ok()) std::copy(ws.u.begin(), ws.u.end(), warm);
+    return st;
+  }
+
+  // COSTATE_CONTROLS_NEWTON: a small dense damped Newton on g(ybar, u) = 0 (method.md section 3),
+  // warm-started from this interval's last converged value, first from the model's guess.
+  if (FirstNonFinite(warm, m_) >= 0) {
+    EvalStatus st = GuessAt(ws.zbar, d_mid_.data() + static_cast<size_t>(k) * nd_,
+                            dd_mid_.data() + static_cast<size_t>(k) * nd_, ws.guess.data(), where());
+    if (!st.ok()) return st;
+    for (int i = 0; i < m_; ++i)
+      if (!std::isfinite(warm[i])) warm[i] = ws.guess[ny_ + i];
+  }
+  std::copy(warm, warm + m_, ws.u.begin());
+  p.u = ws.u.data();
+  int rc = model.eval_g(&p, ws.g.data());
+  EvalStatus st = CheckOutput(rc, ws.g.data(), m_, "eval_g", g_name, where);
+  if (!st.ok()) return st;
+  const double tol = options_.control_tolerance;
+  for (int it = 0; it < options_.control_max_iterations; ++it) {
+    p.u = ws.u.data();
+    rc = model.eval_dg_du(&p, ws.dgdu.data());
+    st = CheckOutput(
+        rc, ws.dgdu.data(), static_cast<int>(ws.dgdu.size()), "eval_dg_du",
+        [&](int e) {
+          const BlockPattern& pat = problem_.Pattern(Block::kDgDu);
+          return std::make_pair("the control equation of '" + problem_.ControlNames()[pat.row[e]] + "'",
+                                "eval_dg_du, d/d " + problem_.ControlNames()[pat.col[e]]);
+        },
+        where);
+    if (!st.ok()) return st;
+    const BlockPattern& pat = problem_.Pattern(Block::kDgDu);
+    ws.G.setZero();
+    for (int e = 0; e < pat.nnz(); ++e) ws.G(pat.row[e], pat.col[e]) = ws.dgdu[e];
+    ws.lu.compute(ws.G);
+    if (!ws.lu.isInvertible())
+      return Failure(COSTATE_NONFINITE, "singular dg/du in the control equations" + where() + " (Newton iteration " +
+                                            std::to_string(it) + ")");
+    Eigen::Map<Eigen::VectorXd> du(ws.du.data(), m_);
+    du = -ws.lu.solve(Eigen::Map<const Eigen::VectorXd>(ws.g.data(), m_));
+    bool small = true;
+    for (int i = 0; i < m_; ++i) small = small && std::fabs(ws.du[i]) <= tol * (1.0 + std::fabs(ws.u[i]));
+    const double g_norm = MaxAbs(ws.g.data(), m_);
+    double alpha = 1.0;
+    while (true) {
+      for (int i = 0; i < m_; ++i) ws.u_trial[i] = ws.u[i] + alpha * ws.du[i];
+      p.u = ws.u_trial.data();
+      rc = model.eval_g(&p, ws.g_trial.data());
+      if (rc < 0) return CheckOutput(rc, ws.g_trial.data(), m_, "eval_g", g_name, where);
+      const bool finite = rc == 0 && FirstNonFinite(ws.g_trial.data(), m_) < 0;
+      // Natural monotonicity test on |g|; near the root round-off decides, so a step that is
+      // already below the tolerance is taken as it is.
+      if (finite && (small || MaxAbs(ws.g_trial.data(), m_) <= (1.0 - alpha / 4.0) * g_norm)) break;
+      alpha *= 0.5;
+      if (alpha < 1.0 / 1024.0) {
+        p.u = ws.u.data();
+        return Failure(COSTATE_NONFINITE, "the control equations could not be solved" + where() +
+                                              ": damping fell below 1/1024 at Newton iteration " + std::to_string(it) +
+                                              " with |g| = " + Num(g_norm));
+      }
+    }
+    std::swap(ws.u, ws.u_trial);
+    std::swap(ws.g, ws.g_trial);
+    p.u = ws.u.data();
+    bool converged = true;
+    for (int i = 0; i < m_; ++i) converged = converged && std::fabs(alpha * ws.du[i]) <= tol * (1.0 + std::fabs(ws.u[i]));
+    if (converged) {
+      std::copy(ws.u.begin(), ws.u.end(), warm);
+      return {};
+    }
+  }
+  return Failure(COSTATE_NONFINITE, "the control equations did not converge" + where() + " in " +
+                                        std::to_string(options_.control_max_iterations) + " Newton iterations (|g| = " +
+                                        Num(MaxAbs(ws.g.data(), m_)) + ")");
+}
+
+EvalStatus Discretisation::PrepareInterval(int k, const double* z, Workspace& ws) {
+  const double* y0 = z + static_cast<size_t>(k) * ny_;
+  const double* y1 = y0 + ny_;
+  ws.h = mesh_.Step(k);
+  ws.zbar = mesh_.Midpoint(k);
+  for (int j = 0; j < ny_; ++j) {
+    ws.ybar[j] = 0.5 * (y0[j] + y1[j]);
+    ws.delta[j] = (y1[j] - y0[j]) / ws.h;
+  }
+  costate_point& p = ws.point;
+  p = costate_point{};
+  p.z = ws.zbar;
+  p.y = ws.ybar.data();
+  p.u = ws.u.data();
+  p.c = constants_.data();
+  p.d = d_mid_.data() + static_cast<size_t>(k) * nd_;
+  p.dd = dd_mid_.data() + static_cast<size_t>(k) * nd_;
+  p.v = nullptr;
+  if (m_ == 0) return {};
+  return SolveControls(k, ws);
+}
+
+EvalStatus Discretisation::Residual(const double* z, double* f) {
+  Workspace& ws = *ws_;
+  const costate_model& model = problem_.Model();
+  const BlockPattern& pm = problem_.Pattern(Block::kM);
+  const std::vector<std::string>& eq = problem_.EquationNames();
+  const int intervals = mesh_.Intervals();
+  for (int k = 0; k < intervals; ++k) {
+    EvalStatus st = PrepareInterval(k, z, ws);
+    if (!st.ok()) return st;
+    auto where = [&] { return " on interval " + std::to_string(k) + " (" + PointLabel(ws.zbar) + ")"; };
+    int rc = model.eval_M(&ws.point, ws.mv.data());
+    st = CheckOutput(
+        rc, ws.mv.data(), pm.nnz(), "eval_M",
+        [&](int e) { return std::make_pair("equation '" + eq[pm.row[e]] + "'", std::string("eval_M")); }, where);
+    if (!st.ok()) return st;
+    double* psi = f + static_cast<size_t>(k) * ny_;
+    rc = model.eval_n(&ws.point, psi);
+    st = CheckOutput(
+        rc, psi, ny_, "eval_n", [&](int e) { return std::make_pair("equation '" + eq[e] + "'", std::string()); }, where);
+    if (!st.ok()) return st;
+    // Psi_k = M(ybar) delta + n(ybar, u, zbar)   (method.md section 3)
+    for (int e = 0; e < pm.nnz(); ++e) psi[pm.row[e]] += ws.mv[e] * ws.delta[pm.col[e]];
+    st = CheckOutput(
+        0, psi, ny_, "residual", [&](int e) { return std::make_pair("equation '" + eq[e] + "'", std::string()); },
+        where);
+    if (!st.ok()) return st;
+  }
+  costate_boundary_point bp{};
+  bp.y0 = z;
+  bp.yN = z + static_cast<size_t>(intervals) * ny_;
+  bp.rho = z + ParamOffset();
+  bp.c = constants_.data();
+  double* fb = f + static_cast<size_t>(intervals) * ny_;
+  const int rc = model.eval_bc(&bp, fb);
+  return CheckOutput(
+      rc, fb, ny_ + r_, "eval_bc",
+      [&](int e) { return std::make_pair("boundary condition '" + problem_.BoundaryNames()[e] + "'", std::string()); },
+      [] { return std::string(); });
+}
+
+EvalStatus Discretisation::Jacobian(const double* z, double* values) {
+  Workspace& ws = *ws_;
+  const costate_model& model = problem_.Model();
+  const std::vector<std::string>& eq = problem_.EquationNames();
+  const int intervals = mesh_.Intervals();
+  auto block_namer = [&](Block b, const char* fn, bool u_columns) {
+    return [this, b, fn, u_columns, &eq](int e) {
+      const BlockPattern& pat = problem_.Pattern(b);
+      const std::string col = u_columns ? problem_.ControlNames()[pat.col[e]] : YName(problem_, pat.col[e]);
+      return std::make_pair("equation '" + eq[pat.row[e]] + "'", std::string(fn) + ", d/d " + col);
+    };
+  };
+  auto g_namer = [&](Block b, const char* fn, bool u_columns) {
+    return [this, b, fn, u_columns](int e) {
+      const BlockPattern& pat = problem_.Pattern(b);
+      const std::string col = u_columns ? problem_.ControlNames()[pat.col[e]] : YName(problem_, pat.col[e]);
+      return std::make_pair("the control equation of '" + problem_.ControlNames()[pat.row[e]] + "'",
+                            std::string(fn) + ", d/d " + col);
+    };
+  };
+
+  for (int k = 0; k < intervals; ++k) {
+    EvalStatus st = PrepareInterval(k, z, ws);
+    if (!st.ok()) return st;
+    auto where = [&] { return " on interval " + std::to_string(k) + " (" + PointLabel(ws.zbar) + ")"; };
+    costate_point& p = ws.point;
+    int rc = model.eval_M(&p, ws.mv.data());
+    if (!(st = CheckOutput(rc, ws.mv.data(), static_cast<int>(ws.mv.size()), "eval_M", block_namer(Block::kM, "eval_M", false), where)).ok())
+      return st;
+    // d(M(y) v)/dy with v = delta held fixed (method.md section 3).
+    p.v = ws.delta.data();
+    rc = model.eval_dMv_dy(&p, ws.dmv.data());
+    p.v = nullptr;
+    if (!(st = CheckOutput(rc, ws.dmv.data(), static_cast<int>(ws.dmv.size()), "eval_dMv_dy",
+                           block_namer(Block::kDMvDy, "eval_dMv_dy", false), where)).ok())
+      return st;
+    rc = model.eval_dn_dy(&p, ws.dndy.data());
+    if (!(st = CheckOutput(rc, ws.dndy.data(), static_cast<int>(ws.dndy.size()), "eval_dn_dy",
+                           block_namer(Block::kDnDy, "eval_dn_dy", false), where)).ok())
+      return st;
+
+    std::fill(ws.block_d.begin(), ws.block_d.end(), 0.0);
+    std::fill(ws.block_m.begin(), ws.block_m.end(), 0.0);
+    if (m_ > 0) {
+      rc = model.eval_dn_du(&p, ws.dndu.data());
+      if (!(st = CheckOutput(rc, ws.dndu.data(), static_cast<int>(ws.dndu.size()), "eval_dn_du",
+                             block_namer(Block::kDnDu, "eval_dn_du", true), where)).ok())
+        return st;
+      rc = model.eval_dg_dy(&p, ws.dgdy.data());
+      if (!(st = CheckOutput(rc, ws.dgdy.data(), static_cast<int>(ws.dgdy.size()), "eval_dg_dy",
+                             g_namer(Block::kDgDy, "eval_dg_dy", false), where)).ok())
+        return st;
+      rc = model.eval_dg_du(&p, ws.dgdu.data());
+      if (!(st = CheckOutput(rc, ws.dgdu.data(), static_cast<int>(ws.dgdu.size()), "eval_dg_du",
+                             g_namer(Block::kDgDu, "eval_dg_du", true), where)).ok())
+        return st;
+      // Implicit function theorem: du/dy = -(dg/du)^{-1} dg/dy.
+      const BlockPattern& pgu = problem_.Pattern(Block::kDgDu);
+      const BlockPattern& pgy = problem_.Pattern(Block::kDgDy);
+      ws.G.setZero();
+      for (int e = 0; e < pgu.nnz(); ++e) ws.G(pgu.row[e], pgu.col[e]) = ws.dgdu[e];
+      ws.B.setZero();
+      for (int e = 0; e < pgy.nnz(); ++e) ws.B(pgy.row[e], pgy.col[e]) = ws.dgdy[e];
+      ws.lu.compute(ws.G);
+      if (!ws.lu.isInvertible())
+        return Failure(COSTATE_NONFINITE, "singular dg/du in the control equations" + where() +
+                                              ": the controls are not locally unique functions of y");
+      ws.dudy = -ws.lu.solve(ws.B);
+      const double* dudy = ws.dudy.data();
+      for (size_t q = 0; q < prod_pos_.size(); ++q) ws.block_d[prod_pos_[q]] += ws.dndu[prod_entry_[q]] * dudy[prod_dudy_[q]];
+    }
+    for (size_t e = 0; e < dmv_to_block_.size(); ++e) ws.block_d[dmv_to_block_[e]] += ws.dmv[e];
+    for (size_t e = 0; e < dndy_to_block_.size(); ++e) ws.block_d[dndy_to_block_[e]] += ws.dndy[e];
+    for (size_t e = 0; e < m_to_block_.size(); ++e) ws.block_m[m_to_block_[e]] = ws.mv[e];
+    // dPsi_k/dy_k = -M/h + D/2, dPsi_k/dy_{k+1} = M/h + D/2   (method.md section 3)
+    const double inv_h = 1.0 / ws.h;
+    const int* left = left_to_global_.data() + static_cast<size_t>(k) * nnz_block_;
+    const int* right = right_to_global_.data() + static_cast<size_t>(k) * nnz_block_;
+    for (int q = 0; q < nnz_block_; ++q) {
+      const double a = ws.block_m[q] * inv_h, b = 0.5 * ws.block_d[q];
+      values[left[q]] = b - a;
+      values[right[q]] = b + a;
+    }
+    const int bad = FirstNonFinite(ws.block_d.data(), nnz_block_);
+    if (bad >= 0)
+      return Failure(COSTATE_NONFINITE, "non-finite value in equation '" + eq[block_row_[bad]] + "'" + where() +
+                                            " (Jacobian, d/d " + YName(problem_, block_col_[bad]) + ")");
+  }
+
+  costate_boundary_point bp{};
+  bp.y0 = z;
+  bp.yN = z + static_cast<size_t>(intervals) * ny_;
+  bp.rho = z + ParamOffset();
+  bp.c = constants_.data();
+  struct BcBlock {
+    Block block;
+    costate_boundary_fn fn;
+    const char* name;
+    const std::vector<int>* map;
+  };
+  const BcBlock blocks[] = {{Block::kBcY0, model.eval_bc_y0, "eval_bc_y0", &bc_y0_to_global_},
+                            {Block::kBcYN, model.eval_bc_yN, "eval_bc_yN", &bc_yN_to_global_},
+                            {Block::kBcRho, model.eval_bc_rho, "eval_bc_rho", &bc_rho_to_global_}};
+  for (const BcBlock& b : blocks) {
+    const BlockPattern& pat = problem_.Pattern(b.block);
+    if (pat.nnz() == 0) continue;
+    const int rc = b.fn(&bp, ws.out.data());
+    EvalStatus st = CheckOutput(
+        rc, ws.out.data(), pat.nnz(), b.name,
+        [&](int e) {
+          const std::string col = b.block == Block::kBcRho ? "rho " + problem_.ParamNames()[pat.col[e]]
+                                                           : YName(problem_, pat.col[e]);
+          return std::make_pair("boundary condition '" + problem_.BoundaryNames()[pat.row[e]] + "'",
+                                std::string(b.name) + ", d/d " + col);
+        },
+        [] { return std::string(); });
+    if (!st.ok()) return st;
+    for (int e = 0; e < pat.nnz(); ++e) values[(*b.map)[e]] = ws.out[e];
+  }
+  return {};
+}
+
+// ---------------------------------------------------------------------------------------------
+// Guesses and post-processing.
+
+EvalStatus Discretisation::InitialGuess(std::vector<double>* z) {
+  const int intervals = mesh_.Intervals();
+  z->assign(size_, 0.0);
+  Workspace& ws = *ws_;
+  for (int k = 0; k <= intervals; ++k) {
+    EvalStatus st = GuessAt(mesh_.Node(k), d_node_.data() + static_cast<size_t>(k) * nd_,
+                            dd_node_.data() + static_cast<size_t>(k) * nd_, ws.guess.data(),
+                            " at node " + std::to_string(k) + " (" + PointLabel(mesh_.Node(k)) + ")");
+    if (!st.ok()) return st;
+    std::copy(ws.guess.begin(), ws.guess.begin() + ny_, z->begin() + static_cast<size_t>(k) * ny_);
+  }
+  for (int k = 0; k < intervals && m_ > 0; ++k) {
+    EvalStatus st = GuessAt(mesh_.Midpoint(k), d_mid_.data() + static_cast<size_t>(k) * nd_,
+                            dd_mid_.data() + static_cast<size_t>(k) * nd_, ws.guess.data(),
+                            " on interval " + std::to_string(k) + " (" + PointLabel(mesh_.Midpoint(k)) + ")");
+    if (!st.ok()) return st;
+    std::copy(ws.guess.begin() + ny_, ws.guess.end(), warm_u_.begin() + static_cast<size_t>(k) * m_);
+  }
+  return ParamGuess(z->data(), z->data() + static_cast<size_t>(intervals) * ny_, z->data() + ParamOffset());
+}
+
+std::vector<double> Discretisation::InitialGuess() {
+  std::vector<double> z;
+  EvalStatus st = InitialGuess(&z);
+  if (!st.ok()) throw EvalError(st.code, "initial guess of model '" + problem_.Name() + "': " + st.message);
+  return z;
+}
+
+std::vector<double> Discretisation::UnknownsFrom(const Solution& solution, std::vector<std::string>* notes) {
+  auto note = [&](const std::string& s) {
+    if (notes) notes->push_back(s);
+  };
+  if (solution.state_names != problem_.StateNames()) {
+    std::string have, want;
+    for (const std::string& s : solution.state_names) have += (have.empty() ? "" : ", ") + s;
+    for (const std::string& s : problem_.StateNames()) want += (want.empty() ? "" : ", ") + s;
+    throw InputError("the solution has states (" + have + ") but model '" + problem_.Name() + "' has (" + want + ")");
+  }
+  if (static_cast<int>(solution.y.size()) != static_cast<int>(solution.nodes.size()) * ny_)
+    throw std::invalid_argument("UnknownsFrom: the solution's y has " + std::to_string(solution.y.size()) + " values for " +
+                                std::to_string(solution.nodes.size()) + " nodes");
+  bool same_nodes = static_cast<int>(solution.nodes.size()) == mesh_.NumNodes();
+  const double scale = std::max(std::fabs(mesh_.Begin()), std::fabs(mesh_.End()));
+  for (int k = 0; same_nodes && k < mesh_.NumNodes(); ++k)
+    same_nodes = std::fabs(solution.nodes[k] - mesh_.Node(k)) <= 1e-14 * scale;
+  Solution local;
+  const Solution* s = &solution;
+  if (!same_nodes) {
+    local = solution.InterpolateOnto(mesh_);
+    s = &local;
+    note("interpolated the guess from " + std::to_string(solution.Intervals()) + " to " +
+         std::to_string(mesh_.Intervals()) + " intervals");
+  }
+  std::vector<double> z(size_, 0.0);
+  std::copy(s->y.begin(), s->y.end(), z.begin());
+
+  // Controls by name; unknown ones (NaN) start from the model's guess in SolveControls.
+  const int intervals = mesh_.Intervals();
+  std::vector<double> warm(static_cast<size_t>(intervals) * m_, kNaN);
+  if (static_cast<int>(s->u_midpoints.size()) == intervals * s->NumControls()) {
+    for (int i = 0; i < m_; ++i) {
+      const auto it = std::find(s->control_names.begin(), s->control_names.end(), problem_.ControlNames()[i]);
+      if (it == s->control_names.end()) {
+        note("control '" + problem_.ControlNames()[i] + "' starts from the model's guess");
+        continue;
+      }
+      const int src = static_cast<int>(it - s->control_names.begin());
+      for (int k = 0; k < intervals; ++k) warm[static_cast<size_t>(k) * m_ + i] = s->u_midpoints[static_cast<size_t>(k) * s->NumControls() + src];
+    }
+  }
+  warm_u_ = warm;
+
+  if (r_ > 0) {
+    if (static_cast<int>(s->rho.size()) == r_ && s->param_names == problem_.ParamNames()) {
+      std::copy(s->rho.begin(), s->rho.end(), z.begin() + ParamOffset());
+    } else {
+      EvalStatus st = ParamGuess(z.data(), z.data() + static_cast<size_t>(intervals) * ny_, z.data() + ParamOffset());
+      if (!st.ok()) throw EvalError(st.code, "guess of the boundary parameters: " + st.message);
+      note("boundary parameters guessed from the ends of the solution (eval_param_guess)");
+    }
+  }
+  return z;
+}
+
+EvalStatus Discretisation::Controls(const double* z, std::vector<double>* u) {
+  const int intervals = mesh_.Intervals();
+  u->assign(static_cast<size_t>(intervals) * m_, 0.0);
+  Workspace& ws = *ws_;
+  for (int k = 0; k < intervals && m_ > 0; ++k) {
+    EvalStatus st = PrepareInterval(k, z, ws);
+    if (!st.ok()) return st;
+    std::copy(ws.u.begin(), ws.u.end(), u->begin() + static_cast<size_t>(k) * m_);
+  }
+  return {};
+}
+
+EvalStatus Discretisation::Objective(const double* z, ObjectiveValue* out) {
+  *out = ObjectiveValue();
+  const costate_model& model = problem_.Model();
+  Workspace& ws = *ws_;
+  const int intervals = mesh_.Intervals();
+  double parts[2];
+  for (int k = 0; k < intervals; ++k) {
+    EvalStatus st = PrepareInterval(k, z, ws);
+    if (!st.ok()) return st;
+    const int rc = model.eval_lagrange(&ws.point, parts);
+    st = CheckOutput(
+        rc, parts, 2, "eval_lagrange",
+        [](int e) { return std::make_pair(std::string(e == 0 ? "the integrand" : "the penalty part of the integrand"), std::string()); },
+        [&] { return " on interval " + std::to_string(k) + " (" + PointLabel(ws.zbar) + ")"; });
+    if (!st.ok()) return st;
+    // Midpoint quadrature, consistent with the discretisation (method.md section 3).
+    out->integral += ws.h * parts[0];
+    out->penalty += ws.h * parts[1];
+  }
+  costate_boundary_point bp{};
+  bp.y0 = z;
+  bp.yN = z + static_cast<size_t>(intervals) * ny_;
+  bp.rho = z + ParamOffset();
+  bp.c = constants_.data();
+  const int rc = model.eval_endpoint(&bp, parts);
+  EvalStatus st = CheckOutput(
+      rc, parts, 2, "eval_endpoint",
+      [](int e) { return std::make_pair(std::string(e == 0 ? "the initial penalty q_i" : "the final penalty q_f"), std::string()); },
+      [] { return std::string(); });
+  if (!st.ok()) return st;
+  out->initial = parts[0];
+  out->final_value = parts[1];
+  out->total = out->initial + out->final_value + out->integral;
+  return {};
+}
+
+EvalStatus Discretisation::Sensitivity(const double* z, std::vector<double>* dj_dc) {
+  dj_dc->assign(nc_, 0.0);
+  if (nc_ == 0) return {};
+  const costate_model& model = problem_.Model();
+  Workspace& ws = *ws_;
+  const int intervals = mesh_.Intervals();
+  auto namer = [&](int e) { return std::make_pair("the sensitivity to '" + problem_.Constants()[e].name + "'", std::string()); };
+  for (int k = 0; k < intervals; ++k) {
+    EvalStatus st = PrepareInterval(k, z, ws);
+    if (!st.ok()) return st;
+    ws.point.v = ws.delta.data();  // y' on the interval
+    const int rc = model.eval_dH_dc(&ws.point, ws.out.data());
+    ws.point.v = nullptr;
+    st = CheckOutput(rc, ws.out.data(), nc_, "eval_dH_dc", namer,
+                     [&] { return " on interval " + std::to_string(k) + " (" + PointLabel(ws.zbar) + ")"; });
+    if (!st.ok()) return st;
+    for (int j = 0; j < nc_; ++j) (*dj_dc)[j] += ws.h * ws.out[j];
+  }
+  costate_boundary_point bp{};
+  bp.y0 = z;
+  bp.yN = z + static_cast<size_t>(intervals) * ny_;
+  bp.rho = z + ParamOffset();
+  bp.c = constants_.data();
+  const int rc = model.eval_dq_dc(&bp, ws.out.data());
+  EvalStatus st = CheckOutput(rc, ws.out.data(), nc_, "eval_dq_dc", namer, [] { return std::string(" at the boundary"); });
+  if (!st.ok()) return st;
+  for (int j = 0; j < nc_; ++j) (*dj_dc)[j] += ws.out[j];
+  return {};
+}
+
+MassMatrixCheck Discretisation::CheckMassMatrix(const double* z) {
+  MassMatrixCheck result;
+  const costate_model& model = problem_.Model();
+  const BlockPattern& pa = problem_.Pattern(Block::kA);
+  Workspace& ws = *ws_;
+  const std::vector<std::string>& eq = problem_.EquationNames();
+  Eigen::MatrixXd a(n_, n_);
+  for (int k = 0; k <= mesh_.Intervals(); ++k) {
+    const std::string where = " at node " + std::to_string(k) + " (" + PointLabel(mesh_.Node(k)) + ")";
+    costate_point p{};
+    p.z = mesh_.Node(k);
+    p.y = z + static_cast<size_t>(k) * ny_;
+    p.u = ws.zeros_u.data();  // A(x, z) does not depend on u; a valid buffer all the same
+    p.c = constants_.data();
+    p.d = d_node_.data() + static_cast<size_t>(k) * nd_;
+    p.dd = dd_node_.data() + static_cast<size_t>(k) * nd_;
+    const int rc = model.eval_A(&p, ws.out.data());
+    EvalStatus st = CheckOutput(
+        rc, ws.out.data(), pa.nnz(), "eval_A",
+        [&](int e) { return std::make_pair("the mass matrix A, row '" + eq[n_ + pa.row[e]] + "'", std::string()); },
+        [&] { return where; });
+    if (!st.ok()) {
+      if (result.ok) {
+        result.ok = false;
+        result.node = k;
+        result.message = st.message;
+      }
+      ++result.singular_nodes;
+      continue;
+    }
+    a.setZero();
+    for (int e = 0; e < pa.nnz(); ++e) a(pa.row[e], pa.col[e]) = ws.out[e];
+    Eigen::JacobiSVD<Eigen::MatrixXd> svd(a, Eigen::ComputeFullU | Eigen::ComputeFullV);
+    const Eigen::VectorXd& sigma = svd.singularValues();
+    const double smax = sigma(0), smin = sigma(n_ - 1);
+    const double rcond = smax > 0.0 ? smin / smax : 0.0;
+    result.min_reciprocal_condition = std::min(result.min_reciprocal_condition, rcond);
+    const double tol = 1e-12;
+    if (rcond > tol) continue;
+    ++result.singular_nodes;
+    if (!result.ok) continue;
+    // The left null vectors name the dependent state equations (rows of A), the right ones the
+    // states whose derivatives the equations do not determine.
+    result.ok = false;
+    result.node = k;
+    int rank = 0;
+    for (int i = 0; i < n_; ++i)
+      if (smax > 0.0 && sigma(i) > tol * smax) ++rank;
+    std::vector<char> row_used(n_, 0), col_used(n_, 0);
+    for (int c = rank; c < n_; ++c) {
+      for (int i = 0; i < n_; ++i) {
+        if (std::fabs(svd.matrixU()(i, c)) > 1e-8) row_used[i] = 1;
+        if (std::fabs(svd.matrixV()(i, c)) > 1e-8) col_used[i] = 1;
+      }
+    }
+    std::string rows, cols;
+    for (int i = 0; i < n_; ++i) {
+      if (row_used[i]) {
+        result.dependent_equations.push_back(eq[n_ + i]);
+        rows += (rows.empty() ? "'" : ", '") + eq[n_ + i] + "'";
+      }
+      if (col_used[i]) {
+        result.dependent_states.push_back(problem_.StateNames()[i]);
+        cols += (cols.empty() ? "" : ", ") + problem_.StateNames()[i];
+      }
+    }
+    result.message = "the mass matrix A is singular" + where + ": rank " + std::to_string(rank) + " of " +
+                     std::to_string(n_) + "; dependent rows " + rows + " (states involved: " + cols + ")";
+  }
+  if (!result.ok && result.singular_nodes > 1)
+    result.message += "; " + std::to_string(result.singular_nodes) + " of " + std::to_string(mesh_.NumNodes()) +
+                      " nodes fail";
+  return result;
+}
+
+EvalStatus Discretisation::MakeSolution(const double* z, Solution* out) {
+  Solution s;
+  s.model_name = problem_.Name();
+  s.independent = problem_.Independent();
+  s.free_final = problem_.FreeFinal();
+  s.z_initial = problem_.ZInitial();
+  s.state_names = problem_.StateNames();
+  s.control_names = problem_.ControlNames();
+  s.param_names = problem_.ParamNames();
+  s.nodes = mesh_.Nodes();
+  s.y.assign(z, z + ParamOffset());
+  s.rho.assign(z + ParamOffset(), z + size_);
+  EvalStatus st = Controls(z, &s.u_midpoints);
+  if (!st.ok()) return st;
+  s.ComputeNodeControls();
+  *out = std::move(s);
+  return {};
+}
+
+}  // namespace costate

@@ -1,0 +1,51 @@
+# Tests of plugin/ (tag [plugin]), against a hand-written fixture plugin (fixtures/dadebo.c)
+# built in several variants, one per loader rejection and per model feature.
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+
+set(fixture_variants
+  "dadebo|"
+  "dadebo_newton|FIXTURE_NEWTON"
+  "dadebo_data|FIXTURE_WITH_DATA"
+  "dadebo_free_initial|FIXTURE_FREE_INITIAL"
+  "dadebo_bad_abi|FIXTURE_BAD_ABI"
+  "dadebo_short_struct|FIXTURE_SHORT_STRUCT"
+  "dadebo_null_dg_du|FIXTURE_NULL_DG_DU"
+  "dadebo_no_entry|FIXTURE_NO_ENTRY")
+set(fixture_definitions "")
+set(fixture_targets "")
+foreach(variant IN LISTS fixture_variants)
+  string(REPLACE "|" ";" parts "${variant}")
+  list(GET parts 0 name)
+  list(LENGTH parts count)
+  set(target costate_fixture_${name})
+  # MODULE: loaded with dlopen only; a unique file name per variant (dlopen caches by path).
+  add_library(${target} MODULE fixtures/dadebo.c)
+  target_link_libraries(${target} PRIVATE costate::abi m)
+  set_target_properties(${target} PROPERTIES PREFIX "" C_VISIBILITY_PRESET hidden C_STANDARD 99)
+  target_compile_options(${target} PRIVATE -Wall -Wextra)
+  if(count GREATER 1)
+    list(GET parts 1 definition)
+    if(definition)
+      target_compile_definitions(${target} PRIVATE ${definition})
+    endif()
+  endif()
+  string(TOUPPER ${name} upper)
+  list(APPEND fixture_definitions "COSTATE_FIXTURE_${upper}=\"$<TARGET_FILE:${target}>\"")
+  list(APPEND fixture_targets ${target})
+endforeach()
+
+set(test_tmp ${CMAKE_CURRENT_BINARY_DIR}/tmp)
+file(MAKE_DIRECTORY ${test_tmp})
+
+add_executable(costate_plugin_tests
+  loader_test.cpp
+  problem_test.cpp
+  mesh_test.cpp
+  data_table_test.cpp
+  discretisation_test.cpp
+  solution_test.cpp)
+target_link_libraries(costate_plugin_tests PRIVATE costate::plugin Eigen3::Eigen Catch2::Catch2WithMain)
+target_compile_definitions(costate_plugin_tests PRIVATE ${fixture_definitions} COSTATE_TEST_TMP="${test_tmp}")
+target_compile_options(costate_plugin_tests PRIVATE -Wall -Wextra)
+add_dependencies(costate_plugin_tests ${fixture_targets})
+catch_discover_tests(costate_plugin_tests TEST_PREFIX "plugin: ")
