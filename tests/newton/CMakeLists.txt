@@ -5,4 +5,4 @@ add_executable(costate_newton_tests
   continuation_test.cpp)
 target_link_libraries(costate_newton_tests PRIVATE costate::newton Catch2::Catch2WithMain)
 target_include_directories(costate_newton_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-catch_discover_tests(costate_newton_tests)
+catch_discover_tests(costate_newton_tests PROPERTIES LABELS newton)
