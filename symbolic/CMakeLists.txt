@@ -1,5 +1,6 @@
 # costate_symbolic: model file -> GiNaC -> necessary conditions -> generated C++ -> compiled plugin.
 file(READ ${PROJECT_SOURCE_DIR}/plugin/include/costate/abi.h COSTATE_ABI_HEADER_TEXT)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/plugin/include/costate/abi.h)
 configure_file(abi_header.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/abi_header.cpp @ONLY)
 
 add_library(costate_symbolic STATIC

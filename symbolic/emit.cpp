@@ -168,6 +168,7 @@ Emitter::Emitter(const Ocp& ocp, const GenerateOptions& options, std::string out
   }
   for (int j = 0; j < ocp.r(); ++j) boundary_inputs_[ocp.rho[j]] = "rho[" + std::to_string(j) + "]";
   point_inputs_[ocp.z] = "z";
+  point_inputs_[ocp.infinity] = "HUGE_VAL";
 }
 
 std::string Emitter::Header() const {
@@ -186,7 +187,7 @@ void Emitter::WriteFile(const std::string& name, const std::string& text) {
 }
 
 std::string Emitter::Role(const std::string& role, const std::string& comment, const std::vector<ex>& outputs,
-                          bool boundary) {
+                          bool boundary, bool check_finite) {
   const std::string fname = "costate_" + role;
   const std::string point_type = boundary ? "costate_boundary_point" : "costate_point";
   const std::string prologue =
@@ -204,9 +205,10 @@ std::string Emitter::Role(const std::string& role, const std::string& comment, c
     std::ostringstream s;
     s << "extern \"C\" int32_t " << name << "(const " << point_type << "* p, double* out) {\n" << prologue << w.body();
     for (size_t i = begin; i < end; ++i) s << "  out[" << i << "] = " << values[i - begin] << ";\n";
-    s << "  for (int i = " << begin << "; i < " << end << "; ++i)\n"
-      << "    if (!std::isfinite(out[i])) return COSTATE_NONFINITE;\n"
-      << "  return COSTATE_OK;\n}\n";
+    if (check_finite)
+      s << "  for (int i = " << begin << "; i < " << end << "; ++i)\n"
+        << "    if (!std::isfinite(out[i])) return COSTATE_NONFINITE;\n";
+    s << "  return COSTATE_OK;\n}\n";
     return s.str();
   };
   const std::string includes = "#include <cmath>\n#include <cstdint>\n\n#include \"costate_abi.h\"\n\n";
@@ -329,6 +331,12 @@ GeneratedSources Emitter::Emit() {
   } else {
     table << "  m.dg_dy = costate_pattern{0, " << 2 * o.n() << ", 0, nullptr, nullptr};\n";
     table << "  m.dg_du = costate_pattern{0, 0, 0, nullptr, nullptr};\n";
+  }
+  if (o.m() > 0) {
+    std::vector<ex> bounds(o.u_lower);
+    bounds.insert(bounds.end(), o.u_upper.begin(), o.u_upper.end());
+    const std::string fn = Role("u_bounds", "control bounds: lower (m) then upper (m)", bounds, false, false);
+    table << "  m.eval_u_bounds = " << fn << ";\n";
   }
   if (o.control_mode == ControlMode::kClosedForm)
     {

@@ -24,7 +24,7 @@ class Emitter {
   static Sparse ToSparse(const GiNaC::matrix& m);
   // Emits `costate_<role>` (split into parts when large) and returns its name.
   std::string Role(const std::string& role, const std::string& comment, const std::vector<GiNaC::ex>& outputs,
-                   bool boundary);
+                   bool boundary, bool check_finite = true);
   std::string Header() const;
   void WriteFile(const std::string& name, const std::string& text);
 

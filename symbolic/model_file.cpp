@@ -828,6 +828,12 @@ Ocp ParseModel(const std::string& path) {
   ocp.q_initial = endpoint("initial", ocp.x0, ocp.d0, ocp.z_initial);
   ocp.q_final = endpoint("final", ocp.xN, ocp.dN, ocp.free_final ? ex(ocp.xN[n - 1]) : ex(ocp.z_final));
 
+  ocp.u_lower.assign(ocp.m(), -ocp.infinity);
+  ocp.u_upper.assign(ocp.m(), ocp.infinity);
+  for (const auto& p : control_penalties) {
+    ocp.u_lower[p.control] = p.a.subs(z_map);
+    ocp.u_upper[p.control] = p.b.subs(z_map);
+  }
   // Control penalties recorded for the closed-form elimination (DeriveConditions).
   for (const auto& p : control_penalties) {
     Ocp::ControlBound bound;

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "costate/abi.h"
 #include "costate/symbolic/generator.hpp"
 
 namespace costate::symbolic {
@@ -86,7 +87,9 @@ ModelError::ModelError(const std::string& file, int line, int column, const std:
 const char* const kGeneratorVersion = "costate-gen 0.1.0";
 
 std::string ModelHash(const std::string& model_path) {
-  return HashHex(std::string(kGeneratorVersion) + '\0' + ReadFileOrThrow(model_path));
+  // The ABI's table size is part of the key, so a changed ABI never reuses an old plugin.
+  return HashHex(std::string(kGeneratorVersion) + " abi " + std::to_string(COSTATE_ABI_VERSION) + " size " +
+                 std::to_string(sizeof(costate_model)) + '\0' + ReadFileOrThrow(model_path));
 }
 
 }  // namespace costate::symbolic

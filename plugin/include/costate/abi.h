@@ -141,6 +141,10 @@ typedef struct costate_model {
   costate_boundary_fn eval_param_guess;
   /* out[j] = d(q_i + q_f)/dc_j plus the boundary-map terms, for the sensitivity. */
   costate_boundary_fn eval_dq_dc;
+  /* out[j] = lower bound, out[m + j] = upper bound of control j (-HUGE_VAL/HUGE_VAL if unbounded):
+   * the inner Newton of COSTATE_CONTROLS_NEWTON stays strictly inside them, where a barrier's
+   * P'(u) = r has its only root (tan has others outside). */
+  costate_point_fn eval_u_bounds;
 } costate_model;
 
 /* Kinds of constants. */

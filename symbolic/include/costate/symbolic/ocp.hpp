@@ -54,6 +54,8 @@ struct Ocp {
   std::vector<GiNaC::ex> param_guess;         // per rho, in x0, xN, c
   std::vector<GiNaC::ex> y_guess;  // 2n, in z and c
   std::vector<GiNaC::ex> u_guess;  // m
+  std::vector<GiNaC::ex> u_lower, u_upper;  // m: control bounds (+-infinity where none)
+  GiNaC::realsymbol infinity{"infinity"};    // emitted as HUGE_VAL
   // A control bound's penalty P(u_j), kept for the closed-form elimination (method.md section 5):
   // f_p contains scale * P(u_j); if grad_u H = scale * P'(u_j) + r(y) with r free of controls,
   // then u_j = inverse(-r / scale).
