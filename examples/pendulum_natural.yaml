@@ -25,12 +25,12 @@ boundary:
   final:   {x1: L*sin(theta_f), y1: L*cos(theta_f), vx: 0, vy: 0}
 controls_bounds: {tau: {min: -5, max: 5, penalty: cos_log, epsilon: 1e-3, tolerance: 1e-2}}
 mesh: {intervals: 400}
-# The guess follows the same swing as pendulum_theta.yaml, th(t) = pi (t/3)^2 + sin(2 pi t/3)/2,
+# The guess is a swing th(t) = 2.3 (t/3)^2 + sin(2 pi t/3)/2 (the optimum of pendulum_theta.yaml ends near 2.3),
 # mapped to natural coordinates (hanging at rest is a symmetric point where the Jacobian is singular).
 guess:
   states:
-    x1: L*sin(pi*(t/3)^2 + 0.5*sin(2*pi*t/3))
-    y1: L*cos(pi*(t/3)^2 + 0.5*sin(2*pi*t/3))
-    vx: L*cos(pi*(t/3)^2 + 0.5*sin(2*pi*t/3))*(2*pi*t/9 + pi/3*cos(2*pi*t/3))
-    vy: -L*sin(pi*(t/3)^2 + 0.5*sin(2*pi*t/3))*(2*pi*t/9 + pi/3*cos(2*pi*t/3))
-  parameters: {theta_f: 3.14}
+    x1: L*sin(2.3*(t/3)^2 + 0.5*sin(2*pi*t/3))
+    y1: L*cos(2.3*(t/3)^2 + 0.5*sin(2*pi*t/3))
+    vx: L*cos(2.3*(t/3)^2 + 0.5*sin(2*pi*t/3))*(4.6*t/9 + pi/3*cos(2*pi*t/3))
+    vy: -L*sin(2.3*(t/3)^2 + 0.5*sin(2*pi*t/3))*(4.6*t/9 + pi/3*cos(2*pi*t/3))
+  parameters: {theta_f: 2.3}

@@ -21,8 +21,13 @@ dynamics:
     x1: x2
     x2: u
 cost: {lagrange: (x1^2 + x2^4)/4 - x2^2/2 + b*u^2/2}
+# The problem is autonomous, so every time shift of a periodic optimum is optimal too: the
+# Jacobian of the discretised conditions is singular along that shift. The phase is pinned by
+# x1(0) = x1(1) = 0 (x1 is still periodic, and some shift of the optimum passes through 0).
 boundary:
-  cyclic: [x1, x2]
+  initial: {x1: 0}
+  final: {x1: 0}
+  cyclic: [x2]
 guess:
   states:
     x1: 0.1*sin(2*pi*t)
