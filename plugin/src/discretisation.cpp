@@ -70,7 +70,7 @@ EvalStatus Failure(int code, std::string message) {
 
 // Per-evaluation buffers, sized once (a per-thread copy will make interval evaluation parallel).
 struct Discretisation::Workspace {
-  std::vector<double> ybar, delta, u, u_trial, g, g_trial, du, zeros_u, guess;
+  std::vector<double> ybar, delta, u, u_trial, g, g_trial, du, zeros_u, guess, u_bounds;
   std::vector<double> mv, dmv, dndy, dndu, dgdy, dgdu, block_m, block_d, out;
   Eigen::MatrixXd G, B;
   Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> dudy;
@@ -399,6 +399,18 @@ void Discretisation::SetControlWarmStart(const std::vector<double>& u) {
 // ---------------------------------------------------------------------------------------------
 // Evaluation.
 
+costate_boundary_point Discretisation::BoundaryPoint(const double* y0, const double* yN, const double* rho) const {
+  costate_boundary_point bp{};
+  bp.y0 = y0;
+  bp.yN = yN;
+  bp.rho = rho;
+  bp.c = constants_.data();
+  // Data at both ends (abi.h: A(x) and the endpoint costs may read them).
+  bp.d0 = d_node_.data();
+  bp.dN = d_node_.data() + static_cast<size_t>(mesh_.Intervals()) * nd_;
+  return bp;
+}
+
 EvalStatus Discretisation::GuessAt(double z, const double* d, const double* dd, double* out, const std::string& where) {
   costate_point p{};
   p.z = z;
@@ -418,10 +430,7 @@ EvalStatus Discretisation::GuessAt(double z, const double* d, const double* dd, 
 
 EvalStatus Discretisation::ParamGuess(const double* y0, const double* yN, double* rho) {
   if (r_ == 0) return {};
-  costate_boundary_point bp{};
-  bp.y0 = y0;
-  bp.yN = yN;
-  bp.c = constants_.data();
+  const costate_boundary_point bp = BoundaryPoint(y0, yN, nullptr);
   const int rc = problem_.Model().eval_param_guess(&bp, rho);
   return CheckOutput(
       rc, rho, r_, "eval_param_guess",
@@ -459,6 +468,31 @@ EvalStatus Discretisation::SolveControls(int k, Workspace& ws) {
     for (int i = 0; i < m_; ++i)
       if (!std::isfinite(warm[i])) warm[i] = ws.guess[ny_ + i];
   }
+  // Bounded controls (abi.h eval_u_bounds; NULL: unbounded). A barrier's P'(u) = r has its only
+  // root inside the bounds and tan has others outside (method.md section 5), so the iteration
+  // starts strictly inside and never steps out.
+  std::vector<double>& bounds = ws.u_bounds;
+  bounds.assign(2 * static_cast<size_t>(m_), 0.0);
+  bool bounded = false;
+  if (model.eval_u_bounds) {
+    p.u = warm;
+    const int brc = model.eval_u_bounds(&p, bounds.data());
+    if (brc < 0) return Failure(brc, "eval_u_bounds failed with code " + std::to_string(brc) + where() + " (unrecoverable)");
+    if (brc > 0) return Failure(brc, "eval_u_bounds reported a recoverable failure (code " + std::to_string(brc) + ")" + where());
+    for (int i = 0; i < m_; ++i) {
+      const double lo = bounds[i], hi = bounds[m_ + i];
+      if (!(lo < hi))  // also NaN
+        return Failure(COSTATE_NONFINITE, "empty bounds [" + Num(lo) + ", " + Num(hi) + "] of control '" +
+                                              problem_.ControlNames()[i] + "'" + where());
+      if (!std::isfinite(lo) && !std::isfinite(hi)) continue;
+      bounded = true;
+      // A start outside (or on) the bounds moves inside: the middle of a finite interval, else
+      // a little inside the one finite bound.
+      const double margin = std::isfinite(lo) && std::isfinite(hi) ? 1e-3 * (hi - lo) : 1e-3 * std::max(1.0, std::fabs(std::isfinite(lo) ? lo : hi));
+      if (!(warm[i] > lo && warm[i] < hi))
+        warm[i] = std::isfinite(lo) && std::isfinite(hi) ? 0.5 * (lo + hi) : (std::isfinite(lo) ? lo + margin : hi - margin);
+    }
+  }
   std::copy(warm, warm + m_, ws.u.begin());
   p.u = ws.u.data();
   int rc = model.eval_g(&p, ws.g.data());
@@ -489,7 +523,15 @@ EvalStatus Discretisation::SolveControls(int k, Workspace& ws) {
     bool small = true;
     for (int i = 0; i < m_; ++i) small = small && std::fabs(ws.du[i]) <= tol * (1.0 + std::fabs(ws.u[i]));
     const double g_norm = MaxAbs(ws.g.data(), m_);
-    double alpha = 1.0;
+    // Fraction to the boundary: a step that would reach a bound goes half way to it instead.
+    double alpha_max = 1.0;
+    if (bounded)
+      for (int i = 0; i < m_; ++i) {
+        const double target = ws.u[i] + ws.du[i];
+        if (target >= bounds[m_ + i]) alpha_max = std::min(alpha_max, 0.5 * (bounds[m_ + i] - ws.u[i]) / ws.du[i]);
+        if (target <= bounds[i]) alpha_max = std::min(alpha_max, 0.5 * (bounds[i] - ws.u[i]) / ws.du[i]);
+      }
+    double alpha = alpha_max;
     while (true) {
       for (int i = 0; i < m_; ++i) ws.u_trial[i] = ws.u[i] + alpha * ws.du[i];
       p.u = ws.u_trial.data();
@@ -500,7 +542,7 @@ EvalStatus Discretisation::SolveControls(int k, Workspace& ws) {
       // already below the tolerance is taken as it is.
       if (finite && (small || MaxAbs(ws.g_trial.data(), m_) <= (1.0 - alpha / 4.0) * g_norm)) break;
       alpha *= 0.5;
-      if (alpha < 1.0 / 1024.0) {
+      if (alpha < alpha_max / 1024.0) {
         p.u = ws.u.data();
         return Failure(COSTATE_NONFINITE, "the control equations could not be solved" + where() +
                                               ": damping fell below 1/1024 at Newton iteration " + std::to_string(it) +
@@ -571,11 +613,7 @@ EvalStatus Discretisation::Residual(const double* z, double* f) {
         where);
     if (!st.ok()) return st;
   }
-  costate_boundary_point bp{};
-  bp.y0 = z;
-  bp.yN = z + static_cast<size_t>(intervals) * ny_;
-  bp.rho = z + ParamOffset();
-  bp.c = constants_.data();
+  const costate_boundary_point bp = BoundaryPoint(z, z + static_cast<size_t>(intervals) * ny_, z + ParamOffset());
   double* fb = f + static_cast<size_t>(intervals) * ny_;
   const int rc = model.eval_bc(&bp, fb);
   return CheckOutput(
@@ -673,11 +711,7 @@ EvalStatus Discretisation::Jacobian(const double* z, double* values) {
                                             " (Jacobian, d/d " + YName(problem_, block_col_[bad]) + ")");
   }
 
-  costate_boundary_point bp{};
-  bp.y0 = z;
-  bp.yN = z + static_cast<size_t>(intervals) * ny_;
-  bp.rho = z + ParamOffset();
-  bp.c = constants_.data();
+  const costate_boundary_point bp = BoundaryPoint(z, z + static_cast<size_t>(intervals) * ny_, z + ParamOffset());
   struct BcBlock {
     Block block;
     costate_boundary_fn fn;
@@ -824,11 +858,7 @@ EvalStatus Discretisation::Objective(const double* z, ObjectiveValue* out) {
     out->integral += ws.h * parts[0];
     out->penalty += ws.h * parts[1];
   }
-  costate_boundary_point bp{};
-  bp.y0 = z;
-  bp.yN = z + static_cast<size_t>(intervals) * ny_;
-  bp.rho = z + ParamOffset();
-  bp.c = constants_.data();
+  const costate_boundary_point bp = BoundaryPoint(z, z + static_cast<size_t>(intervals) * ny_, z + ParamOffset());
   const int rc = model.eval_endpoint(&bp, parts);
   EvalStatus st = CheckOutput(
       rc, parts, 2, "eval_endpoint",
@@ -859,11 +889,7 @@ EvalStatus Discretisation::Sensitivity(const double* z, std::vector<double>* dj_
     if (!st.ok()) return st;
     for (int j = 0; j < nc_; ++j) (*dj_dc)[j] += ws.h * ws.out[j];
   }
-  costate_boundary_point bp{};
-  bp.y0 = z;
-  bp.yN = z + static_cast<size_t>(intervals) * ny_;
-  bp.rho = z + ParamOffset();
-  bp.c = constants_.data();
+  const costate_boundary_point bp = BoundaryPoint(z, z + static_cast<size_t>(intervals) * ny_, z + ParamOffset());
   const int rc = model.eval_dq_dc(&bp, ws.out.data());
   EvalStatus st = CheckOutput(rc, ws.out.data(), nc_, "eval_dq_dc", namer, [] { return std::string(" at the boundary"); });
   if (!st.ok()) return st;
@@ -878,6 +904,7 @@ MassMatrixCheck Discretisation::CheckMassMatrix(const double* z) {
   Workspace& ws = *ws_;
   const std::vector<std::string>& eq = problem_.EquationNames();
   Eigen::MatrixXd a(n_, n_);
+  Eigen::FullPivLU<Eigen::MatrixXd> lu(n_, n_);
   for (int k = 0; k <= mesh_.Intervals(); ++k) {
     const std::string where = " at node " + std::to_string(k) + " (" + PointLabel(mesh_.Node(k)) + ")";
     costate_point p{};
@@ -903,12 +930,22 @@ MassMatrixCheck Discretisation::CheckMassMatrix(const double* z) {
     }
     a.setZero();
     for (int e = 0; e < pa.nnz(); ++e) a(pa.row[e], pa.col[e]) = ws.out[e];
+    // A full-pivoting LU is cheap and rank-revealing enough to clear the usual case; only nodes
+    // it flags get the SVD, which decides and names the dependent rows (N + 1 SVDs of a model
+    // with hundreds of states would take seconds).
+    const double tol = 1e-12;
+    lu.compute(a);
+    const Eigen::VectorXd pivots = lu.matrixLU().diagonal().cwiseAbs();
+    const double pivot_ratio = pivots.maxCoeff() > 0.0 ? pivots.minCoeff() / pivots.maxCoeff() : 0.0;
+    if (pivot_ratio > 1e3 * tol) {
+      result.min_reciprocal_condition = std::min(result.min_reciprocal_condition, pivot_ratio);
+      continue;
+    }
     Eigen::JacobiSVD<Eigen::MatrixXd> svd(a, Eigen::ComputeFullU | Eigen::ComputeFullV);
     const Eigen::VectorXd& sigma = svd.singularValues();
     const double smax = sigma(0), smin = sigma(n_ - 1);
     const double rcond = smax > 0.0 ? smin / smax : 0.0;
     result.min_reciprocal_condition = std::min(result.min_reciprocal_condition, rcond);
-    const double tol = 1e-12;
     if (rcond > tol) continue;
     ++result.singular_nodes;
     if (!result.ok) continue;

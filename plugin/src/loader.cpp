@@ -126,6 +126,7 @@ void ValidateModel(const costate_model& model, const std::string& origin) {
     if (mode == COSTATE_CONTROLS_CLOSED_FORM)
       CheckFunction(origin, reinterpret_cast<const void*>(model.eval_u_closed), "eval_u_closed",
                     "control_mode COSTATE_CONTROLS_CLOSED_FORM requires");
+    // eval_u_bounds is optional: NULL means unbounded controls.
   }
   if (r > 0) {
     const std::string params = "its " + std::to_string(r) + " boundary parameter(s) require";

@@ -1,10 +1,11 @@
 # Tests of plugin/ (tag [plugin]), against a hand-written fixture plugin (fixtures/dadebo.c)
-# built in several variants, one per loader rejection and per model feature.
+# built in several variants, one per loader rejection and per model feature ("name|DEF1,DEF2").
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 
 set(fixture_variants
   "dadebo|"
   "dadebo_newton|FIXTURE_NEWTON"
+  "dadebo_barrier|FIXTURE_NEWTON,FIXTURE_BARRIER"
   "dadebo_data|FIXTURE_WITH_DATA"
   "dadebo_free_initial|FIXTURE_FREE_INITIAL"
   "dadebo_bad_abi|FIXTURE_BAD_ABI"
@@ -14,20 +15,19 @@ set(fixture_variants
 set(fixture_definitions "")
 set(fixture_targets "")
 foreach(variant IN LISTS fixture_variants)
-  string(REPLACE "|" ";" parts "${variant}")
-  list(GET parts 0 name)
-  list(LENGTH parts count)
+  string(FIND "${variant}" "|" bar)
+  string(SUBSTRING "${variant}" 0 ${bar} name)
+  math(EXPR after "${bar} + 1")
+  string(SUBSTRING "${variant}" ${after} -1 definitions)
+  string(REPLACE "," ";" definitions "${definitions}")
   set(target costate_fixture_${name})
   # MODULE: loaded with dlopen only; a unique file name per variant (dlopen caches by path).
   add_library(${target} MODULE fixtures/dadebo.c)
   target_link_libraries(${target} PRIVATE costate::abi m)
   set_target_properties(${target} PROPERTIES PREFIX "" C_VISIBILITY_PRESET hidden C_STANDARD 99)
   target_compile_options(${target} PRIVATE -Wall -Wextra)
-  if(count GREATER 1)
-    list(GET parts 1 definition)
-    if(definition)
-      target_compile_definitions(${target} PRIVATE ${definition})
-    endif()
+  if(definitions)
+    target_compile_definitions(${target} PRIVATE ${definitions})
   endif()
   string(TOUPPER ${name} upper)
   list(APPEND fixture_definitions "COSTATE_FIXTURE_${upper}=\"$<TARGET_FILE:${target}>\"")

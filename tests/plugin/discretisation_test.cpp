@@ -211,6 +211,33 @@ TEST_CASE("Newton controls solve g = 0 on every interval", "[plugin][discretisat
   CHECK(j.total > costate_test::kJStar - 0.01);
 }
 
+TEST_CASE("bounded Newton controls stay inside the bounds", "[plugin][discretisation]") {
+  // The fixture's barrier: g = 2 u + c k tan(k u) - lambda, |u| < 0.5, k = pi, c = 0.01; tan gives
+  // g further roots in every interval (n - 1/2, n + 1/2), e.g. one near the bad start 1.7.
+  const Problem p = Problem::Load(COSTATE_FIXTURE_DADEBO_BARRIER);
+  const double pi = 3.14159265358979323846;
+  Discretisation d(p, Mesh::Uniform(20, 0.0, 1.0));
+  const std::vector<double> z = AnalyticZ(d);
+  for (double start : {1.7, 0.5, -3.0}) {
+    d.SetControlWarmStart(std::vector<double>(20, start));
+    std::vector<double> u;
+    REQUIRE(d.Controls(z.data(), &u).ok());
+    for (int k = 0; k < 20; ++k) {
+      const double lambda_bar = 0.5 * (z[d.NodeOffset(k) + 1] + z[d.NodeOffset(k + 1) + 1]);
+      CHECK(std::fabs(u[k]) < 0.5);
+      CHECK(2.0 * u[k] + 0.01 * pi * std::tan(pi * u[k]) - lambda_bar == Approx(0.0).margin(1e-12));
+    }
+  }
+  CheckJacobian(d, Perturbed(z, 5, 0.2));
+
+  std::vector<double> zs = d.InitialGuess();
+  REQUIRE(costate_test::NewtonSolve(d, &zs) < 1e-10);
+  costate::ObjectiveValue j;
+  REQUIRE(d.Objective(zs.data(), &j).ok());
+  CHECK(j.total > costate_test::kJStar);  // the barrier costs a little
+  CHECK(j.total < costate_test::kJStar + 0.02);
+}
+
 TEST_CASE("failures name the equation and the mesh point", "[plugin][discretisation]") {
   std::vector<double> f;
   SECTION("a NaN in the residual") {
@@ -287,6 +314,13 @@ TEST_CASE("data functions are required, checked and evaluated at the midpoints",
     CHECK(f[2 * k] == Approx(g[2 * k] - 2.0 * mesh.Midpoint(k)));
     CHECK(f[2 * k + 1] == g[2 * k + 1]);
   }
+  // The data at the ends reach the boundary evaluators (the fixture's q_i = d(0), q_f = d(1)).
+  d.SetData("target", DataTable({0.0, 1.0}, {0.25, 0.75}));
+  costate::ObjectiveValue j;
+  REQUIRE(d.Objective(z.data(), &j).ok());
+  CHECK(j.initial == 0.25);
+  CHECK(j.final_value == 0.75);
+  d.SetData("target", Table(1.0));
   CHECK_THROWS_WITH(d.SetData("targte", Table(1.0)), "unknown data function 'targte' (did you mean 'target'?)");
   CHECK_THROWS_AS(d.SetData("target", Table(1.0, 0.2, 1.0)), costate::InputError);
   REQUIRE(d.Residual(z.data(), f.data()).ok());  // the previous table is still in place

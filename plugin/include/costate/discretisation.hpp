@@ -62,7 +62,9 @@ struct MassMatrixCheck {
   int singular_nodes = 0;                         // how many nodes are singular
   std::vector<std::string> dependent_equations;   // state equations (rows of A) in the dependency
   std::vector<std::string> dependent_states;      // states (columns of A) in the null space
-  double min_reciprocal_condition = 1.0;          // smallest sigma_min / sigma_max seen
+  // Smallest reciprocal condition seen: sigma_min / sigma_max where the SVD ran, else the
+  // cheaper min/max pivot ratio of a full-pivoting LU (an estimate).
+  double min_reciprocal_condition = 1.0;
 };
 
 class Discretisation final : public NonlinearSystem {
@@ -147,6 +149,7 @@ class Discretisation final : public NonlinearSystem {
   EvalStatus PrepareInterval(int k, const double* z, Workspace& ws);
   EvalStatus GuessAt(double z, const double* d, const double* dd, double* out, const std::string& where);
   EvalStatus ParamGuess(const double* y0, const double* yN, double* rho);
+  costate_boundary_point BoundaryPoint(const double* y0, const double* yN, const double* rho) const;
 
   Problem problem_;
   Mesh mesh_;
