@@ -1,0 +1,134 @@
+// The analytic suite of the numeric core (issue 3): each example converges and matches its known
+// optimum; the observed order of the midpoint scheme is 2; Newton ends quadratically.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <string>
+
+#include "costate/discretisation.hpp"
+#include "costate/newton/newton_solver.hpp"
+#include "costate/symbolic/generator.hpp"
+
+namespace {
+
+struct Solved {
+  costate::NewtonSummary summary;
+  costate::ObjectiveValue objective;
+  std::vector<double> z;
+  double final_value = NAN;  // z_f of a free-final problem
+};
+
+costate::Problem LoadExample(const std::string& name) {
+  costate::symbolic::BuildOptions options;
+  options.cache_dir = COSTATE_TEST_CACHE_DIR;
+  auto build = costate::symbolic::BuildPlugin(std::string(COSTATE_EXAMPLES_DIR) + "/" + name + ".yaml", options);
+  return costate::Problem::Load(build.plugin_path, build.hash);
+}
+
+Solved SolveExample(const std::string& name, int intervals,
+                    const std::vector<std::pair<std::string, double>>& constants = {}) {
+  costate::Problem problem = LoadExample(name);
+  costate::Discretisation disc(problem, costate::Mesh::Uniform(intervals, problem.MeshBegin(), problem.MeshEnd()));
+  for (const auto& [c, v] : constants) disc.SetConstant(c, v);
+  Solved s;
+  s.z = disc.InitialGuess();
+  costate::NewtonOptions options;
+  options.tolerance = 1e-11;
+  s.summary = costate::SolveNewton(options, disc, &s.z);
+  REQUIRE(disc.Objective(s.z.data(), &s.objective).ok());
+  if (problem.FreeFinal()) s.final_value = s.z[disc.NodeOffset(intervals) + problem.NumStates() - 1];
+  return s;
+}
+
+// Richardson extrapolation of a second-order quantity from meshes N and 2N.
+double Extrapolate(double coarse, double fine) { return fine + (fine - coarse) / 3.0; }
+
+}  // namespace
+
+TEST_CASE("smooth examples match their analytic optimum to 1e-6 by Richardson extrapolation of two meshes", "[example]") {
+  struct Case { const char* name; double reference; int intervals; };
+  const Case cases[] = {
+      {"dadebo", 2 * std::tanh(0.5), 200},  // 0.924234314520
+      {"hager", std::tanh(1.0), 200},       // 0.761594155956
+      {"lqr_scalar", 135.33407496, 200},
+      {"oscillator", 0.0598424760, 1600},   // 20 time units: the same h as 80 intervals per unit
+  };
+  for (const auto& c : cases) {
+    INFO(c.name);
+    Solved coarse = SolveExample(c.name, c.intervals), fine = SolveExample(c.name, 2 * c.intervals);
+    REQUIRE(coarse.summary.Converged());
+    REQUIRE(fine.summary.Converged());
+    CHECK(std::fabs(fine.objective.total - c.reference) / std::fabs(c.reference) < 1e-4);
+    CHECK(std::fabs(Extrapolate(coarse.objective.total, fine.objective.total) - c.reference) / std::fabs(c.reference) < 1e-6);
+  }
+}
+
+TEST_CASE("observed order of accuracy on Dadebo between 50 and 400 intervals is 2 +- 0.2", "[example]") {
+  const double reference = 2 * std::tanh(0.5);
+  double previous_error = NAN;
+  for (int n : {50, 100, 200, 400}) {
+    Solved s = SolveExample("dadebo", n);
+    REQUIRE(s.summary.Converged());
+    const double error = std::fabs(s.objective.total - reference);
+    if (std::isfinite(previous_error)) {
+      const double order = std::log2(previous_error / error);
+      INFO("N = " << n << ", order " << order);
+      CHECK(order == Approx(2.0).margin(0.2));
+    }
+    previous_error = error;
+  }
+}
+
+TEST_CASE("brachistochrone with a free final time: T* = 1.29313618705", "[example]") {
+  Solved coarse = SolveExample("brachistochrone", 200), fine = SolveExample("brachistochrone", 400);
+  REQUIRE(coarse.summary.Converged());
+  REQUIRE(fine.summary.Converged());
+  CHECK(Extrapolate(coarse.final_value, fine.final_value) == Approx(1.29313618705).epsilon(1e-6));
+}
+
+TEST_CASE("periodic problem: J* = -0.0607423236 at b = 1e-2", "[example]") {
+  Solved coarse = SolveExample("periodic", 400), fine = SolveExample("periodic", 800);
+  REQUIRE(fine.summary.Converged());
+  CHECK(Extrapolate(coarse.objective.total, fine.objective.total) == Approx(-0.0607423236).epsilon(1e-6));
+  // Not the trivial orbit x = 0 (J = 0).
+  CHECK(fine.objective.total < -0.06);
+}
+
+TEST_CASE("minimum-time double integrator under a cosine-log barrier: T* = 2 sqrt(2) and the bias falls with epsilon",
+          "[example]") {
+  costate::Problem problem = LoadExample("min_time_double_integrator");
+  const int intervals = 400;
+  costate::Discretisation disc(problem, costate::Mesh::Uniform(intervals, 0.0, 1.0));
+  std::vector<double> z = disc.InitialGuess();
+  costate::NewtonOptions options;
+  options.tolerance = 1e-11;
+  double previous_bias = INFINITY;
+  for (double eps : {1e-2, 1e-3, 1e-4}) {  // continuation: each solve warm-started from the last
+    disc.SetConstant("F_epsilon", eps);
+    costate::NewtonSummary summary = costate::SolveNewton(options, disc, &z);
+    REQUIRE(summary.Converged());
+    const double T = z[disc.NodeOffset(intervals) + problem.NumStates() - 1];
+    const double bias = T - 2 * std::sqrt(2.0);
+    INFO("epsilon " << eps << ": T = " << T << ", bias " << bias);
+    CHECK(bias > -1e-4);  // a barrier keeps |F| < 1: never faster than bang-bang (up to O(h^2))
+    CHECK(std::fabs(bias) < previous_bias);
+    previous_bias = std::fabs(bias);
+  }
+  CHECK(previous_bias / (2 * std::sqrt(2.0)) < 1e-3);
+}
+
+TEST_CASE("Newton converges quadratically in its last iterations (brachistochrone)", "[example]") {
+  Solved s = SolveExample("brachistochrone", 200);
+  REQUIRE(s.summary.Converged());
+  const auto& h = s.summary.history;
+  REQUIRE(h.size() >= 3);
+  // Corrections of full steps: ||dZ_{k+1}|| <= C ||dZ_k||^2 with a moderate C once they are small.
+  int checked = 0;
+  for (size_t k = 0; k + 1 < h.size(); ++k) {
+    if (h[k].damping != 1.0 || h[k].correction > 1e-2 || h[k + 1].correction < 1e-13) continue;
+    INFO("iteration " << k << ": " << h[k].correction << " -> " << h[k + 1].correction);
+    CHECK(h[k + 1].correction <= 100.0 * h[k].correction * h[k].correction);
+    ++checked;
+  }
+  CHECK(checked >= 1);
+}
