@@ -34,6 +34,14 @@ foreach(variant IN LISTS fixture_variants)
   list(APPEND fixture_targets ${target})
 endforeach()
 
+# A second hand-written model: free final time (min_time.c).
+add_library(costate_fixture_min_time MODULE fixtures/min_time.c)
+target_link_libraries(costate_fixture_min_time PRIVATE costate::abi)
+set_target_properties(costate_fixture_min_time PROPERTIES PREFIX "" C_VISIBILITY_PRESET hidden C_STANDARD 99)
+target_compile_options(costate_fixture_min_time PRIVATE -Wall -Wextra)
+list(APPEND fixture_definitions "COSTATE_FIXTURE_MIN_TIME=\"$<TARGET_FILE:costate_fixture_min_time>\"")
+list(APPEND fixture_targets costate_fixture_min_time)
+
 set(test_tmp ${CMAKE_CURRENT_BINARY_DIR}/tmp)
 file(MAKE_DIRECTORY ${test_tmp})
 

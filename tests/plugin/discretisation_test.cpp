@@ -411,3 +411,30 @@ TEST_CASE("the sensitivity dJ/dc matches differences of solved optima", "[plugin
     CHECK(dj[i] == Approx(fd).epsilon(1e-4));
   }
 }
+
+TEST_CASE("free final time: the mesh is normalised, the last state is t_f", "[plugin][discretisation]") {
+  const Problem p = Problem::Load(COSTATE_FIXTURE_MIN_TIME);
+  CHECK(p.FreeFinal());
+  CHECK(p.MeshBegin() == 0.0);
+  CHECK(p.MeshEnd() == 1.0);
+  CHECK(p.ZFinal() == 2.0);
+  CHECK_THROWS_WITH(Discretisation(p, Mesh::Uniform(4, 0.0, 2.0)),
+                    "the mesh spans [0, 2] but model 'min_time' is posed on [0, 1] (free final value: the normalised domain)");
+  Discretisation d(p, Mesh::Uniform(4, 0.0, 1.0));
+  CHECK(d.UnknownName(d.NodeOffset(2) + 1) == "t_f at node 2 (normalised t = 0.5)");
+  CHECK(d.PointLabel(0.25) == "normalised t = 0.25");
+
+  Discretisation graded(p, Graded(9, 0.5));
+  std::vector<double> z = graded.InitialGuess();
+  CheckJacobian(graded, Perturbed(z, 6, 0.2));
+  REQUIRE(costate_test::NewtonSolve(graded, &z, 20) < 1e-12);
+  // x' = u with u = 1, T* = 1: linear in z, which the midpoint rule reproduces exactly.
+  for (int k = 0; k <= 9; ++k) {
+    CHECK(z[graded.NodeOffset(k) + 1] == Approx(1.0).epsilon(1e-12));
+    CHECK(z[graded.NodeOffset(k)] == Approx(graded.GetMesh().Node(k)).margin(1e-12));
+    CHECK(z[graded.NodeOffset(k) + 2] == Approx(2.0).epsilon(1e-12));
+  }
+  costate::ObjectiveValue j;
+  REQUIRE(graded.Objective(z.data(), &j).ok());
+  CHECK(j.total == Approx(2.0).epsilon(1e-12));
+}

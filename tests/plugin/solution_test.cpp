@@ -178,3 +178,35 @@ TEST_CASE("boundary parameters of a read solution are guessed from its ends", "[
   with_rho.rho = {0.123};
   CHECK(e.UnknownsFrom(with_rho).back() == 0.123);
 }
+
+TEST_CASE("free final time: normalised and physical columns", "[plugin][solution]") {
+  const Problem p = Problem::Load(COSTATE_FIXTURE_MIN_TIME);
+  Discretisation d(p, Mesh::Uniform(4, 0.0, 1.0));
+  const std::vector<double> guess = d.InitialGuess();  // t_f = 2
+  Solution s;
+  REQUIRE(d.MakeSolution(guess.data(), &s).ok());
+  CHECK(s.free_final);
+  CHECK(s.PhysicalNodes() == std::vector<double>{0.0, 0.5, 1.0, 1.5, 2.0});
+  const std::string path = costate_test::TmpPath("min_time.csv");
+  s.WriteCsv(path);
+  const std::vector<std::string> lines = Lines(path);
+  REQUIRE(lines.size() == 6u);
+  CHECK(lines[0] == "t_normalised,t,x,t_f,lambda_x,lambda_t_f,u");
+  CHECK(lines[3] == "0.5,1,0.5,2,1,0,0.5");
+  const std::vector<std::string> mid = Lines(Solution::MidpointPath(path));
+  CHECK(mid[0] == "t_normalised,t,u");
+  CHECK(mid[1] == "0.125,0.25,0.5");
+  const Solution r = Solution::ReadCsv(path, p);
+  CHECK(r.nodes == s.nodes);
+  CHECK(r.y == s.y);
+
+  // Without the normalised column the physical time is normalised by its own range.
+  const std::string physical = costate_test::TmpPath("min_time_physical.csv");
+  std::ofstream(physical) << "t,x,t_f,lambda_x,lambda_t_f,u\n0,0,1.5,1,0,1\n0.75,0.5,1.5,1,0,1\n1.5,1,1.5,1,0,1\n";
+  const Solution q = Solution::ReadCsv(physical, p);
+  CHECK(q.nodes == std::vector<double>{0.0, 0.5, 1.0});
+  std::vector<double> z = d.UnknownsFrom(q);
+  CHECK(z[d.NodeOffset(1) + 1] == 1.5);
+  REQUIRE(costate_test::NewtonSolve(d, &z) < 1e-12);
+  CHECK(z[d.NodeOffset(4) + 1] == Approx(1.0));
+}
