@@ -1,0 +1,27 @@
+// The KINSOL backend when SUNDIALS is not built in (COSTATE_WITH_KINSOL=OFF or not found): it is
+// listed, reports why it is unavailable, and Solve returns SolveStatus::kUnavailable.
+#include "costate/adapters/kinsol_backend.hpp"
+
+#include <limits>
+
+#ifndef COSTATE_KINSOL_UNAVAILABLE_REASON
+#define COSTATE_KINSOL_UNAVAILABLE_REASON "costate was built without KINSOL"
+#endif
+
+namespace costate {
+
+bool KinsolBackend::Available(std::string* reason) const {
+  if (reason) *reason = COSTATE_KINSOL_UNAVAILABLE_REASON;
+  return false;
+}
+
+SolveResult KinsolBackend::Solve(NonlinearSystem&, std::vector<double>*) {
+  SolveResult result;
+  result.backend = Name();
+  result.status = SolveStatus::kUnavailable;
+  result.message = std::string("solver 'kinsol' is unavailable: ") + COSTATE_KINSOL_UNAVAILABLE_REASON;
+  result.final_scaled_residual = result.initial_scaled_residual = std::numeric_limits<double>::quiet_NaN();
+  return result;
+}
+
+}  // namespace costate
