@@ -19,10 +19,15 @@ dynamics:
     - m*der(vx) + 2*x1*pen - tau*y1/L^2
     - m*der(vy) + 2*y1*pen - m*g + tau*x1/L^2
 cost: {lagrange: tau^2/2, final: 10*y1}
+# Boundary maps from physical to dependent coordinates (method.md section 1). At the final end
+# only the physical conditions are imposed: the angle is free and the angular velocity is zero.
+# The radial distance r_f and its rate rdot_f are free parameters: the penalty formulation makes
+# the radial motion an uncontrollable, stable O(1/alpha) oscillation, so fixing it at the end as
+# well (x1 = L sin(theta_f), vx = vy = 0) would over-determine the problem.
 boundary:
-  parameters: [theta_f]
+  parameters: {theta_f: 2.3, r_f: 1, rdot_f: 0}
   initial: {x1: 0, y1: L, vx: 0, vy: 0}
-  final:   {x1: L*sin(theta_f), y1: L*cos(theta_f), vx: 0, vy: 0}
+  final:   {x1: r_f*sin(theta_f), y1: r_f*cos(theta_f), vx: rdot_f*sin(theta_f), vy: rdot_f*cos(theta_f)}
 controls_bounds: {tau: {min: -5, max: 5, penalty: cos_log, epsilon: 1e-3, tolerance: 1e-2}}
 mesh: {intervals: 400}
 # The guess is a swing th(t) = 2.3 (t/3)^2 + sin(2 pi t/3)/2 (the optimum of pendulum_theta.yaml ends near 2.3),
@@ -33,4 +38,3 @@ guess:
     y1: L*cos(2.3*(t/3)^2 + 0.5*sin(2*pi*t/3))
     vx: L*cos(2.3*(t/3)^2 + 0.5*sin(2*pi*t/3))*(4.6*t/9 + pi/3*cos(2*pi*t/3))
     vy: -L*sin(2.3*(t/3)^2 + 0.5*sin(2*pi*t/3))*(4.6*t/9 + pi/3*cos(2*pi*t/3))
-  parameters: {theta_f: 2.3}

@@ -63,7 +63,7 @@ const std::set<std::string>& ReservedNames() {
 const char* const kTopLevelKeys[] = {
     "name", "description", "independent", "domain", "constants", "data", "states", "controls",
     "definitions", "dynamics", "cost", "boundary", "controls_bounds", "constraints", "guess",
-    "mesh", "continuation"};
+    "mesh", "continuation", "lagrangian"};
 
 class Reader {
  public:
@@ -154,6 +154,13 @@ class Expander {
     node_ = &node;
     what_ = &what;
     return Walk(e);
+  }
+
+  // The total derivative der(e) of an already expanded expression (the chain rule of Walk).
+  ex Der(const ex& e, const YAML::Node& node, const std::string& what) {
+    node_ = &node;
+    what_ = &what;
+    return TotalDerivative(e);
   }
 
   GiNaC::realsymbol z_original;  // the independent variable as written
@@ -269,6 +276,101 @@ ex ExteriorPenalty(const ex& gval, const ex& eps, const ex& tol) {
 // Interior: zero at g = -tolerance, infinite at g = 0; undefined (recoverable error) beyond.
 ex LogBarrier(const ex& gval, const ex& eps, const ex& tol) { return -eps * GiNaC::log(-gval / tol); }
 
+using ConstantAdder = std::function<GiNaC::realsymbol(const YAML::Node&, const std::string&, double, int)>;
+using ExpressionParser = std::function<ex(const YAML::Node&, const std::string&)>;
+
+// Lagrange's equations d/dt(dT/dqdot) - dT/dq + dV/dq = Q + constraint forces, in the implicit form
+// A(x) x' + b = 0 (issue 6): the mass matrix is never inverted. Each holonomic constraint Phi(q) = 0
+// is kept by the penalty formulation of method.md section 1,
+//   Phi_q^T alpha (Phi'' + 2 xi w Phi' + w^2 Phi),
+// and every time derivative is the chain rule with q' = qdot substituted (kinematics q' = qdot).
+void LagrangeEquations(const Reader& reader, Ocp& ocp, const YAML::Node& lag, const GiNaC::symtab& table,
+                       const std::vector<std::pair<int, int>>& mechanical, const ConstantAdder& add_constant,
+                       const ExpressionParser& parse, Expander& expander, std::vector<ex>& residuals,
+                       std::vector<YAML::Node>& nodes, std::vector<std::string>& names) {
+  auto free_of_controls = [&](const ex& e, const YAML::Node& node, const std::string& what) {
+    for (int j = 0; j < ocp.m(); ++j)
+      if (e.has(ocp.u[j]))
+        reader.Fail(node, what + " depends on the control '" + ocp.control_names[j] +
+                              "': energies and constraints may depend on the coordinates and rates only");
+    for (const auto& s : ocp.xdot)
+      if (e.has(s)) reader.Fail(node, what + " cannot contain der()");
+  };
+  if (!lag["kinetic"]) reader.Fail(lag, "'lagrangian' needs kinetic: (the kinetic energy T(q, qdot))");
+  ex T = parse(lag["kinetic"], "the kinetic energy");
+  free_of_controls(T, lag["kinetic"], "the kinetic energy");
+  ex V = 0;
+  if (lag["potential"]) {
+    V = parse(lag["potential"], "the potential energy");
+    free_of_controls(V, lag["potential"], "the potential energy");
+  }
+  std::vector<ex> Q(mechanical.size(), 0);
+  if (YAML::Node forces = lag["forces"]) {
+    if (!forces.IsMap()) reader.Fail(forces, "'forces' must be a mapping coordinate: generalised force");
+    for (auto it = forces.begin(); it != forces.end(); ++it) {
+      std::string name = it->first.as<std::string>();
+      size_t k = 0;
+      while (k < mechanical.size() && ocp.state_names[mechanical[k].first] != name) ++k;
+      if (k == mechanical.size()) {
+        std::vector<std::string> coordinates;
+        for (const auto& [q, v] : mechanical) coordinates.push_back(ocp.state_names[q]);
+        reader.Fail(it->first, "'" + name + "' in 'forces' is not a generalised coordinate" + DidYouMean(name, coordinates));
+      }
+      Q[k] = parse(it->second, "the generalised force of '" + name + "'");
+      for (const auto& s : ocp.xdot)
+        if (Q[k].has(s)) reader.Fail(it->second, "the generalised force of '" + name + "' cannot contain der()");
+    }
+  }
+  exmap rates;  // q' -> qdot
+  for (const auto& [q, v] : mechanical) rates[ocp.xdot[q]] = ocp.x[v];
+  // Penalty constants: the `penalty:` expressions, else the model's constants alpha, xi, w, else new ones.
+  ex alpha, xi, w;
+  std::vector<ex> constraint_terms;
+  if (YAML::Node cs = lag["constraints"]) {
+    if (!cs.IsSequence()) reader.Fail(cs, "'constraints' must be a list of expressions Phi(q) (meaning Phi = 0)");
+    YAML::Node pen = lag["penalty"];
+    auto constant = [&](const char* key, double value) -> ex {
+      if (pen && pen[key]) return parse(pen[key], std::string("the penalty constant ") + key);
+      auto it = table.find(key);
+      if (it != table.end() && GiNaC::is_a<GiNaC::symbol>(it->second)) return it->second;
+      return add_constant(cs, key, value, COSTATE_CONSTANT_PENALTY);
+    };
+    alpha = constant("alpha", 1e3);
+    xi = constant("xi", 1.0);
+    w = constant("w", 10.0);
+    for (size_t c = 0; c < cs.size(); ++c) {
+      const std::string what = "holonomic constraint " + std::to_string(c + 1);
+      ex phi = parse(cs[c], what);
+      free_of_controls(phi, cs[c], what);
+      bool has_coordinate = false;
+      for (const auto& [q, v] : mechanical) has_coordinate = has_coordinate || phi.has(ocp.x[q]);
+      if (!has_coordinate) reader.Fail(cs[c], what + " contains no generalised coordinate");
+      for (const auto& [q, v] : mechanical)
+        if (phi.has(ocp.x[v])) reader.Fail(cs[c], what + " depends on the rate '" + ocp.state_names[v] + "': holonomic constraints are Phi(q) = 0");
+      ex dphi = expander.Der(phi, cs[c], what).subs(rates);
+      ex ddphi = expander.Der(dphi, cs[c], what).subs(rates);
+      constraint_terms.push_back(phi);
+      constraint_terms.push_back(alpha * (ddphi + 2 * xi * w * dphi + w * w * phi));
+    }
+  }
+  for (const auto& [q, v] : mechanical) {
+    residuals.push_back(ocp.xdot[q] - ocp.x[v]);
+    nodes.push_back(lag["coordinates"]);
+    names.push_back("kinematics " + ocp.state_names[q]);
+  }
+  for (size_t k = 0; k < mechanical.size(); ++k) {
+    const auto [q, v] = mechanical[k];
+    const std::string what = "the Lagrange equation of '" + ocp.state_names[q] + "'";
+    ex momentum = T.diff(ocp.x[v]);
+    ex r = expander.Der(momentum, lag["kinetic"], what).subs(rates) - T.diff(ocp.x[q]) + V.diff(ocp.x[q]) - Q[k];
+    for (size_t c = 0; c < constraint_terms.size(); c += 2)
+      r += constraint_terms[c].diff(ocp.x[q]) * constraint_terms[c + 1];
+    residuals.push_back(r);
+    nodes.push_back(lag["kinetic"]);
+    names.push_back("lagrange " + ocp.state_names[q]);
+  }
+}
+
 }  // namespace
 
 Ocp ParseModel(const std::string& path) {
@@ -356,10 +458,48 @@ Ocp ParseModel(const std::string& path) {
     for (const auto& n : list) out.push_back({n, reader.Scalar(n, "a " + kind + " name")});
     return out;
   };
-  YAML::Node states_node = reader.Required(root, "states", root);
-  for (auto& [node, name] : read_names(states_node, "state")) {
-    reader.Declare(node, name, "state");
-    ocp.state_names.push_back(name);
+  YAML::Node lagrangian = root["lagrangian"];
+  YAML::Node states_node = lagrangian && !root["states"] ? root : reader.Required(root, "states", root);
+  if (root["states"])
+    for (auto& [node, name] : read_names(states_node, "state")) {
+      reader.Declare(node, name, "state");
+      ocp.state_names.push_back(name);
+    }
+  // Generalised coordinates of a `lagrangian:` section, each with its rate as a state (q' = qdot).
+  std::vector<std::pair<int, int>> mechanical;  // (coordinate, rate) state indices
+  if (lagrangian) {
+    if (!lagrangian.IsMap() || !lagrangian["coordinates"])
+      reader.Fail(lagrangian, "'lagrangian' needs coordinates: (a list of names, or a mapping coordinate: rate), kinetic:, and optionally potential:, forces:, constraints:, penalty:");
+    for (auto it = lagrangian.begin(); it != lagrangian.end(); ++it) {
+      std::string key = it->first.as<std::string>();
+      const std::vector<std::string> keys = {"coordinates", "kinetic", "potential", "forces", "constraints", "penalty"};
+      if (std::find(keys.begin(), keys.end(), key) == keys.end())
+        reader.Fail(it->first, "unknown key '" + key + "' in 'lagrangian'" + DidYouMean(key, keys));
+    }
+    YAML::Node qs = lagrangian["coordinates"];
+    std::vector<std::pair<YAML::Node, std::pair<std::string, std::string>>> pairs;
+    if (qs.IsSequence())
+      for (const auto& q : qs) pairs.push_back({q, {reader.Scalar(q, "a coordinate"), reader.Scalar(q, "a coordinate") + "_dot"}});
+    else if (qs.IsMap())
+      for (auto it = qs.begin(); it != qs.end(); ++it)
+        pairs.push_back({it->first, {it->first.as<std::string>(), reader.Scalar(it->second, "the rate of a coordinate")}});
+    else
+      reader.Fail(qs, "'coordinates' must be a list of names or a mapping coordinate: rate");
+    auto state_or_new = [&](const YAML::Node& node, const std::string& name, const std::string& kind) {
+      auto pos = std::find(ocp.state_names.begin(), ocp.state_names.end(), name);
+      if (pos != ocp.state_names.end()) return static_cast<int>(pos - ocp.state_names.begin());
+      reader.Declare(node, name, kind);
+      ocp.state_names.push_back(name);
+      return static_cast<int>(ocp.state_names.size()) - 1;
+    };
+    for (auto& [node, qv] : pairs) {
+      int q = state_or_new(node, qv.first, "generalised coordinate");
+      int v = state_or_new(node, qv.second, "generalised rate");
+      for (const auto& [q2, v2] : mechanical)
+        if (q2 == q || v2 == v || q2 == v || v2 == q)
+          reader.Fail(node, "state '" + ocp.state_names[q] + "' or '" + ocp.state_names[v] + "' appears twice in 'coordinates'");
+      mechanical.push_back({q, v});
+    }
   }
   if (ocp.state_names.empty()) reader.Fail(states_node, "a model needs at least one state");
   if (ocp.free_final) {
@@ -442,14 +582,22 @@ Ocp ParseModel(const std::string& path) {
   }
 
   // ---- dynamics: residuals linear in der(x) -> A(x) der(x) + b(x, u) = 0 ----
-  YAML::Node dyn = reader.Required(root, "dynamics", root);
+  const int n_user = ocp.free_final ? n - 1 : n;
+  std::vector<bool> is_mechanical(n, false);
+  for (const auto& [q, v] : mechanical) is_mechanical[q] = is_mechanical[v] = true;
+  const int n_rest = n_user - 2 * static_cast<int>(mechanical.size());  // states of `dynamics:`
   std::vector<ex> residuals;
   std::vector<YAML::Node> residual_nodes;
   std::vector<std::string> residual_names;
-  if (!dyn.IsMap() || dyn.size() != 1 || !(dyn["ode"] || dyn["implicit"]))
+  if (lagrangian)
+    LagrangeEquations(reader, ocp, lagrangian, table, mechanical, add_constant, parse, expander, residuals,
+                      residual_nodes, residual_names);
+  YAML::Node dyn = root["dynamics"];
+  if (!dyn && (n_rest > 0 || !lagrangian)) dyn = reader.Required(root, "dynamics", root);
+  if (dyn && (!dyn.IsMap() || dyn.size() != 1 || !(dyn["ode"] || dyn["implicit"])))
     reader.Fail(dyn, "'dynamics' must contain exactly one of 'ode:' (x: F, meaning x' = F) or 'implicit:' (a list of residuals with der())");
-  const int n_user = ocp.free_final ? n - 1 : n;
-  if (YAML::Node ode = dyn["ode"]) {
+  if (!dyn) {
+  } else if (YAML::Node ode = dyn["ode"]) {
     if (!ode.IsMap()) reader.Fail(ode, "'ode' must be a mapping state: right-hand side");
     std::vector<ex> rhs(n_user);
     std::vector<bool> seen(n_user, false);
@@ -461,6 +609,8 @@ Ocp ParseModel(const std::string& path) {
         reader.Fail(it->first, "'" + name + "' in 'ode' is not a state" +
                                    DidYouMean(name, std::vector<std::string>(ocp.state_names.begin(), ocp.state_names.begin() + n_user)));
       int i = static_cast<int>(pos - ocp.state_names.begin());
+      if (is_mechanical[i])
+        reader.Fail(it->first, "state '" + name + "' is a generalised coordinate or rate of 'lagrangian:' and has its equation there");
       if (seen[i]) reader.Fail(it->first, "state '" + name + "' has two equations in 'ode'");
       seen[i] = true;
       ex f = parse(it->second, "the equation of '" + name + "'");
@@ -470,6 +620,7 @@ Ocp ParseModel(const std::string& path) {
       nodes[i] = it->second;
     }
     for (int i = 0; i < n_user; ++i) {
+      if (is_mechanical[i]) continue;
       if (!seen[i]) reader.Fail(ode, "state '" + ocp.state_names[i] + "' has no equation in 'ode'");
       residuals.push_back(ocp.xdot[i] - rhs[i]);
       residual_nodes.push_back(nodes[i]);
@@ -478,9 +629,9 @@ Ocp ParseModel(const std::string& path) {
   } else {
     YAML::Node imp = dyn["implicit"];
     if (!imp.IsSequence()) reader.Fail(imp, "'implicit' must be a list of residuals");
-    if (static_cast<int>(imp.size()) != n_user)
+    if (static_cast<int>(imp.size()) != n_rest)
       reader.Fail(imp, "'implicit' has " + std::to_string(imp.size()) + " residuals but the model has " +
-                           std::to_string(n_user) + " states");
+                           std::to_string(n_rest) + " states" + (lagrangian ? " outside 'lagrangian:'" : ""));
     for (size_t k = 0; k < imp.size(); ++k) {
       residuals.push_back(parse(imp[k], "implicit residual " + std::to_string(k + 1)));
       residual_nodes.push_back(imp[k]);
