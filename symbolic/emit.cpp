@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <fstream>
 #include <map>
@@ -64,17 +65,51 @@ class FunctionWriter {
   std::string body() const { return body_.str(); }
 
  private:
+  // A structural hash that does not depend on memory addresses: GiNaC orders the operands of sums
+  // and products by hashes seeded with type-info addresses, which vary between processes (ASLR).
+  // Emitting operands sorted by this key makes the output byte-for-byte reproducible.
+  std::uint64_t Key(const ex& e) {
+    auto hit = keys_.find(e);
+    if (hit != keys_.end()) return hit->second;
+    auto mix = [](std::uint64_t h, std::uint64_t v) { return (h ^ v) * 1099511628211ull; };
+    std::uint64_t h = 1469598103934665603ull;
+    auto text = [&](const std::string& t) {
+      for (unsigned char ch : t) h = mix(h, ch);
+    };
+    if (GiNaC::is_a<GiNaC::symbol>(e)) {
+      text("s" + GiNaC::ex_to<GiNaC::symbol>(e).get_name());
+    } else if (GiNaC::is_a<numeric>(e) || GiNaC::is_a<GiNaC::constant>(e)) {
+      std::ostringstream s;
+      s << "n" << e;
+      text(s.str());
+    } else {
+      std::vector<std::uint64_t> children;
+      for (size_t i = 0; i < e.nops(); ++i) children.push_back(Key(e.op(i)));
+      if (GiNaC::is_a<GiNaC::add>(e)) text("+");
+      else if (GiNaC::is_a<GiNaC::mul>(e)) text("*");
+      else if (GiNaC::is_a<GiNaC::power>(e)) text("^");
+      else if (GiNaC::is_a<GiNaC::function>(e)) text("f" + GiNaC::ex_to<GiNaC::function>(e).get_name());
+      else text("?");
+      if (GiNaC::is_a<GiNaC::add>(e) || GiNaC::is_a<GiNaC::mul>(e)) std::sort(children.begin(), children.end());
+      for (std::uint64_t c : children) h = mix(h, c);
+    }
+    keys_.emplace(e, h);
+    return h;
+  }
+
+  // Operands of a sum or product in the reproducible order of Key.
+  std::string Joined(const ex& e, const char* op) {
+    std::vector<std::pair<std::uint64_t, size_t>> order;
+    for (size_t i = 0; i < e.nops(); ++i) order.push_back({Key(e.op(i)), i});
+    std::sort(order.begin(), order.end());
+    std::string s;
+    for (size_t k = 0; k < order.size(); ++k) s += (k ? op : "") + Value(e.op(order[k].second));
+    return s;
+  }
+
   std::string Compound(const ex& e) {
-    if (GiNaC::is_a<GiNaC::add>(e)) {
-      std::string s;
-      for (size_t i = 0; i < e.nops(); ++i) s += (i ? " + " : "") + Value(e.op(i));
-      return s;
-    }
-    if (GiNaC::is_a<GiNaC::mul>(e)) {
-      std::string s;
-      for (size_t i = 0; i < e.nops(); ++i) s += (i ? " * " : "") + Value(e.op(i));
-      return s;
-    }
+    if (GiNaC::is_a<GiNaC::add>(e)) return Joined(e, " + ");
+    if (GiNaC::is_a<GiNaC::mul>(e)) return Joined(e, " * ");
     if (GiNaC::is_a<GiNaC::power>(e)) return Power(e.op(0), e.op(1));
     if (GiNaC::is_a<GiNaC::function>(e)) return Function(e);
     std::ostringstream s;
@@ -127,6 +162,7 @@ class FunctionWriter {
 
   const std::map<ex, std::string, GiNaC::ex_is_less>& inputs_;
   std::map<ex, std::string, GiNaC::ex_is_less> memo_;
+  std::map<ex, std::uint64_t, GiNaC::ex_is_less> keys_;
   std::ostringstream body_;
   int next_ = 0;
 };

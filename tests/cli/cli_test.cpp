@@ -1,0 +1,164 @@
+// `costate solve` failure paths and outputs (issue 3): exit codes 0/1/2, the last iterate written
+// on failure, NaN reported with equation and mesh point, clear errors for bad input, no overwrite.
+#include <catch2/catch.hpp>
+
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Run {
+  int code = -1;
+  std::string output;  // stdout and stderr
+};
+
+Run Costate(const std::string& args) {
+  fs::create_directories(COSTATE_TEST_TMP_DIR);
+  const std::string command = std::string("cd '") + COSTATE_TEST_TMP_DIR + "' && COSTATE_CACHE_DIR='" +
+                              COSTATE_TEST_CACHE_DIR + "' '" + COSTATE_EXE + "' " + args + " 2>&1";
+  Run r;
+  FILE* pipe = popen(command.c_str(), "r");
+  REQUIRE(pipe != nullptr);
+  char buf[4096];
+  size_t got;
+  while ((got = fread(buf, 1, sizeof buf, pipe)) > 0) r.output.append(buf, got);
+  int status = pclose(pipe);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+std::string Example(const std::string& name) { return std::string(COSTATE_EXAMPLES_DIR) + "/" + name + ".yaml"; }
+
+std::string WriteModel(const std::string& name, const std::string& text) {
+  fs::create_directories(COSTATE_TEST_TMP_DIR);
+  std::string path = std::string(COSTATE_TEST_TMP_DIR) + "/" + name + ".yaml";
+  std::ofstream(path) << text;
+  return path;
+}
+
+std::string Slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::string Out(const std::string& name) { return (fs::path(COSTATE_TEST_TMP_DIR) / name).string(); }
+
+}  // namespace
+
+TEST_CASE("solve: converged run writes solution, midpoints, summary and log; exit 0", "[cli]") {
+  fs::remove_all(Out("dadebo"));
+  Run r = Costate("solve " + Example("dadebo") + " -o " + Out("dadebo") + " --quiet");
+  INFO(r.output);
+  REQUIRE(r.code == 0);
+  for (const char* f : {"solution.csv", "solution_midpoints.csv", "summary.json", "iterations.log"})
+    CHECK(fs::exists(fs::path(Out("dadebo")) / f));
+  std::string header = Slurp(fs::path(Out("dadebo")) / "solution.csv").substr(0, 14);
+  CHECK(header == "t,x,lambda_x,u");
+  std::string summary = Slurp(fs::path(Out("dadebo")) / "summary.json");
+  CHECK(summary.find("\"status\": \"converged\"") != std::string::npos);
+  CHECK(summary.find("\"hash\": \"") != std::string::npos);
+
+  SECTION("an existing OUTDIR is not overwritten without --force (exit 2), and is with it") {
+    Run again = Costate("solve " + Example("dadebo") + " -o " + Out("dadebo") + " --quiet");
+    CHECK(again.code == 2);
+    CHECK(again.output.find("already holds results; choose another -o OUTDIR or pass --force to overwrite") != std::string::npos);
+    CHECK(Costate("solve " + Example("dadebo") + " -o " + Out("dadebo") + " --quiet --force").code == 0);
+  }
+  SECTION("a warm start from the solution on another mesh converges in one or two iterations") {
+    fs::remove_all(Out("dadebo_warm"));
+    Run warm = Costate("solve " + Example("dadebo") + " --mesh 300 --guess " + Out("dadebo") + "/solution.csv -o " +
+                       Out("dadebo_warm"));
+    INFO(warm.output);
+    CHECK(warm.code == 0);
+  }
+}
+
+TEST_CASE("solve: --set of an unknown constant is a clear error (exit 2)", "[cli]") {
+  Run r = Costate("solve " + Example("pendulum_theta") + " --set masss=2 -o " + Out("bad_set") + " --quiet --force");
+  CHECK(r.code == 2);
+  CHECK(r.output.find("unknown constant 'masss' (did you mean 'm'") == std::string::npos);  // too far for a suggestion
+  CHECK(r.output.find("unknown constant 'masss'") != std::string::npos);
+}
+
+TEST_CASE("solve: a missing data file is a clear error (exit 2)", "[cli]") {
+  std::string model = WriteModel("with_data", R"(name: with_data
+independent: s
+domain: [0, 1]
+data: [kappa]
+states: [x]
+controls: [u]
+dynamics:
+  ode: {x: u + kappa(s)}
+cost: {lagrange: x^2 + u^2}
+boundary: {initial: {x: 1}}
+)");
+  Run r = Costate("solve " + model + " --data kappa=no_such_file.csv -o " + Out("no_data") + " --quiet --force");
+  CHECK(r.code == 2);
+  CHECK(r.output.find("data file no_such_file.csv for data function 'kappa' does not exist") != std::string::npos);
+  Run missing = Costate("solve " + model + " -o " + Out("no_data") + " --quiet --force");
+  CHECK(missing.code == 2);
+  CHECK(missing.output.find("kappa") != std::string::npos);
+}
+
+TEST_CASE("solve: a model error names the file and line (exit 2)", "[cli]") {
+  std::string model = WriteModel("typo", "name: typo\nindependent: t\ndomain: [0, 1]\nstates: [x]\ndynamics:\n  ode: {x: y}\ncost: {lagrange: x^2}\n");
+  Run r = Costate("solve " + model + " -o " + Out("typo") + " --quiet --force");
+  CHECK(r.code == 2);
+  CHECK(r.output.find(model + ":6:12: error: unknown symbol 'y' in the equation of 'x'") != std::string::npos);
+}
+
+TEST_CASE("solve: a diverging Newton is 'not converged' with a reason (exit 1) and still writes the last iterate", "[cli]") {
+  // x' = u, J = integral (u^2 + x^4 ... ) from a wild start with one iteration allowed.
+  fs::remove_all(Out("diverge"));
+  Run r = Costate("solve " + Example("brachistochrone") + " --max-iterations 1 -o " + Out("diverge") + " --quiet");
+  INFO(r.output);
+  CHECK(r.code == 1);
+  CHECK(r.output.find("not converged") != std::string::npos);
+  CHECK(fs::exists(fs::path(Out("diverge")) / "solution.csv"));
+  std::string summary = Slurp(fs::path(Out("diverge")) / "summary.json");
+  CHECK(summary.find("\"status\": \"not converged\"") != std::string::npos);
+  CHECK(summary.find("IterationLimit") != std::string::npos);
+}
+
+TEST_CASE("solve: a model producing NaN reports the equation and the mesh point (exit 1)", "[cli]") {
+  // sqrt(x - 2) is undefined on the whole guess x = 1: the first residual evaluation fails.
+  std::string model = WriteModel("nan_model", R"(name: nan_model
+independent: t
+domain: [0, 1]
+states: [x]
+controls: [u]
+dynamics:
+  ode: {x: u + sqrt(x - 2)}
+cost: {lagrange: u^2}
+boundary: {initial: {x: 1}, final: {x: 1}}
+)");
+  fs::remove_all(Out("nan"));
+  Run r = Costate("solve " + model + " --mesh 10 -o " + Out("nan") + " --quiet");
+  INFO(r.output);
+  CHECK(r.code == 1);
+  CHECK(r.output.find("non-finite") != std::string::npos);
+  CHECK(r.output.find("interval 0 (t = 0.05)") != std::string::npos);
+  CHECK(fs::exists(fs::path(Out("nan")) / "summary.json"));
+}
+
+TEST_CASE("gen writes deterministic sources; --help documents the exit codes", "[cli]") {
+  fs::remove_all(Out("gen_a"));
+  fs::remove_all(Out("gen_b"));
+  REQUIRE(Costate("gen " + Example("pendulum_theta") + " -o " + Out("gen_a")).code == 0);
+  REQUIRE(Costate("gen " + Example("pendulum_theta") + " -o " + Out("gen_b")).code == 0);
+  for (const auto& entry : fs::directory_iterator(Out("gen_a")))
+    CHECK(Slurp(entry.path()) == Slurp(fs::path(Out("gen_b")) / entry.path().filename()));
+  Run help = Costate("--help");
+  CHECK(help.code == 0);
+  CHECK(help.output.find("0  converged          1  not converged (the last iterate is still written)          2  bad input") !=
+        std::string::npos);
+}
