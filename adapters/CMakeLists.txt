@@ -3,3 +3,4 @@ add_subdirectory(newton)
 add_subdirectory(registry)  # SolverBackend, OptionTable, the registry by name (newton, kinsol, ceres)
 add_subdirectory(kinsol)    # COSTATE_WITH_KINSOL, a stub without SUNDIALS
 add_subdirectory(ceres)     # COSTATE_WITH_CERES, a stub without Ceres
+add_subdirectory(idas)     # optional: COSTATE_WITH_IDAS, skipped without SUNDIALS

@@ -1,0 +1,18 @@
+# [adapter] tests of adapters/idas: shooting verification of collocated solutions (method.md
+# section 7) and the `costate verify --shooting` command. Only with the costate::idas target.
+if(NOT TARGET costate::idas)
+  message(STATUS "costate: tests/idas skipped (no costate::idas)")
+  return()
+endif()
+add_executable(idas_test shooting_verification_test.cpp)
+target_link_libraries(idas_test PRIVATE costate::idas costate::symbolic costate::plugin costate::newton Catch2::Catch2WithMain)
+set(idas_test_tmp ${CMAKE_CURRENT_BINARY_DIR}/tmp)
+file(MAKE_DIRECTORY ${idas_test_tmp})
+target_compile_definitions(idas_test PRIVATE
+  COSTATE_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples"
+  COSTATE_IDAS_FIXTURES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fixtures"
+  COSTATE_TEST_CACHE_DIR="${CMAKE_CURRENT_BINARY_DIR}/plugin-cache"
+  COSTATE_TEST_TMP="${idas_test_tmp}"
+  COSTATE_EXECUTABLE="$<TARGET_FILE:costate>")
+# (the CLI test runs the costate executable; build it first)
+catch_discover_tests(idas_test TEST_PREFIX "idas: " PROPERTIES LABELS "adapter;idas")
