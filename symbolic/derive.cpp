@@ -114,6 +114,15 @@ void DeriveConditions(Ocp& ocp) {
     for (int j = 0; j < n; ++j)
       if (!ocp.A(i, j).is_zero()) At_lambda[j] += ocp.A(i, j) * ocp.lambda[i];
   matrix W = Jacobian(At_lambda, ocp.x);
+  ocp.W = W;
+  // S = lambda^T A(x) v_x, for exact Hessians of a direct transcription (abi.h, eval_S_xx).
+  {
+    std::vector<ex> grad_S(n, 0);
+    for (int k = 0; k < n; ++k)
+      for (int j = 0; j < n; ++j)
+        if (!W(j, k).is_zero()) grad_S[k] += ocp.v[j] * W(j, k);
+    ocp.S_xx = Jacobian(grad_S, ocp.x);
+  }
   ocp.T = matrix(n, n);
   for (int j = 0; j < n; ++j)
     for (int k = 0; k < n; ++k) ocp.T(j, k) = W(k, j) - W(j, k);

@@ -368,6 +368,14 @@ GeneratedSources Emitter::Emit() {
     table << "  m.dg_dy = costate_pattern{0, " << 2 * o.n() << ", 0, nullptr, nullptr};\n";
     table << "  m.dg_du = costate_pattern{0, 0, 0, nullptr, nullptr};\n";
   }
+  {
+    const std::string fn = pattern("W", o.W, "W", "W = d(A^T lambda)/dx, with lambda the NLP multipliers (abi.h)");
+    table << "  m.eval_W = " << fn << ";\n";
+  }
+  {
+    const std::string fn = pattern("S_xx", o.S_xx, "S_xx", "d2(lambda^T A(x) v)/dx2 for exact NLP Hessians (abi.h)");
+    table << "  m.eval_S_xx = " << fn << ";\n";
+  }
   if (o.m() > 0) {
     std::vector<ex> bounds(o.u_lower);
     bounds.insert(bounds.end(), o.u_upper.begin(), o.u_upper.end());

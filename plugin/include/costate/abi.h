@@ -145,6 +145,17 @@ typedef struct costate_model {
    * the inner Newton of COSTATE_CONTROLS_NEWTON stays strictly inside them, where a barrier's
    * P'(u) = r has its only root (tan has others outside). */
   costate_point_fn eval_u_bounds;
+
+  /* For a direct transcription with exact second derivatives (adapters/ipopt), with y = (x, mu)
+   * and v = (delta, anything): S(x) = mu^T A(x) delta.
+   *   W    = d(A(x)^T mu)/dx            (n x n; the mixed second derivative d2 S / d delta dx)
+   *   S_xx = d2(mu^T A(x) delta)/dx2    (n x n, symmetric; zero when A is constant)
+   * The other second derivatives of the NLP Lagrangian are those of H (dn_dy, dn_du, dg_dy,
+   * dg_du with lambda = mu / (sigma h)). */
+  costate_pattern W;
+  costate_pattern S_xx;
+  costate_point_fn eval_W;
+  costate_point_fn eval_S_xx;
 } costate_model;
 
 /* Kinds of constants. */

@@ -81,6 +81,8 @@ struct Ocp {
   std::vector<GiNaC::ex> u_closed;     // closed-form controls, in y and c (kClosedForm)
   std::vector<GiNaC::ex> bc;           // 2n + r boundary rows in x0, l0, xN, lN, rho, c
   GiNaC::matrix bc_y0, bc_yN, bc_rho;
+  GiNaC::matrix W;                     // d(A^T lambda)/dx (n x n)
+  GiNaC::matrix S_xx;                  // d2(lambda^T A(x) v_x)/dx2 (n x n)
   std::vector<GiNaC::ex> dH_dc;        // per constant: d/dc (f_p + lambda^T (A x' + b)), x' = v
   std::vector<GiNaC::ex> dq_dc;        // per constant: boundary part of dJ/dc
 
