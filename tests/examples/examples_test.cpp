@@ -132,3 +132,29 @@ TEST_CASE("Newton converges quadratically in its last iterations (brachistochron
   }
   CHECK(checked >= 1);
 }
+
+TEST_CASE("Bryson-Denham by an exterior penalty: the violation and the cost bias fall as the penalty tightens",
+          "[example]") {
+  costate::Problem problem = LoadExample("bryson_denham");
+  const int intervals = 400;
+  costate::Discretisation disc(problem, costate::Mesh::Uniform(intervals, 0.0, 1.0));
+  std::vector<double> z = disc.InitialGuess();
+  costate::NewtonOptions options;
+  double previous_violation = INFINITY;
+  double bias = NAN;
+  for (double eps : {1e-3, 1e-2, 1e-1, 1.0, 10.0}) {  // the continuation of the model file, stepwise
+    disc.SetConstant("xmax_epsilon", eps);
+    costate::NewtonSummary summary = costate::SolveNewton(options, disc, &z);
+    REQUIRE(summary.Converged());
+    double violation = 0;
+    for (int k = 0; k <= intervals; ++k) violation = std::max(violation, z[disc.NodeOffset(k)] - 1.0 / 9.0);
+    costate::ObjectiveValue obj;
+    REQUIRE(disc.Objective(z.data(), &obj).ok());
+    bias = obj.total - 4.0;
+    INFO("epsilon " << eps << ": J = " << obj.total << ", max violation " << violation);
+    CHECK(violation < previous_violation);
+    previous_violation = violation;
+  }
+  CHECK(previous_violation < 1e-3);
+  CHECK(std::fabs(bias) < 2e-3);
+}
