@@ -1,15 +1,18 @@
 # A periodic optimal control problem whose optimum is not the steady state.
 #
 #   minimize   J = integral_0^1 ((x1^2 + x2^4) / 4 - x2^2 / 2 + b u^2 / 2) dt
-#   subject to x1' = x2,  x2' = u,  x1(0) = x1(1),  x2(0) = x2(1)   (cyclic).
+#   subject to x1' = x2,  x2' = u,  x1(0) = x1(1),  x2(0) = x2(1)   (periodic).
 #
 # Source: a periodic test problem in the style of the "periodic optimal control" benchmarks (the
 # steady state x = 0, J = 0, is a stationary point but not optimal because -x2^2/2 rewards motion).
 # Known optimum for b = 1e-2: J* = -0.0607423236 (checked with scipy's solve_bvp, tolerance 1e-8).
 #
 # Cyclic states use one boundary parameter for both ends; its row is lambda(0) - lambda(1)
-# (method.md section 2). The guess must not be the trivial x = 0 (a stationary point): a sine of
-# one period. The control is eliminated in closed form, u = lambda_x2 / b.
+# (method.md section 2). Written with `cyclic: [x1, x2]` the problem is correct but its discrete
+# Jacobian is singular (every time shift of the optimum is optimal), so below the phase is pinned
+# with x1(0) = x1(1) = 0 and only x2 is cyclic (tests/symbolic/derivation_test.cpp derives both
+# forms). The guess must not be the trivial x = 0 (a stationary point): a sine of one period.
+# The control is eliminated in closed form, u = lambda_x2 / b.
 name: periodic
 independent: t
 domain: [0, 1]

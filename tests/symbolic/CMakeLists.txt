@@ -17,3 +17,7 @@ endforeach()
 # A tiny driver for bench/chain_generation.py: generate (and optionally build) one model file.
 add_executable(symbolic_generate generate_driver.cpp)
 target_link_libraries(symbolic_generate PRIVATE costate::symbolic)
+
+# The determinism test runs the driver in separate processes.
+add_dependencies(jacobian_test symbolic_generate)
+target_compile_definitions(jacobian_test PRIVATE COSTATE_GENERATE_DRIVER="$<TARGET_FILE:symbolic_generate>")

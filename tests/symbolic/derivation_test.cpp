@@ -305,15 +305,31 @@ TEST_CASE("pendulum in natural coordinates: A(x), T = W^T - W, the rho map", "[s
   CHECK_SAME(o, o.g[0], tau + CosLogPrime(tau, -5, 5, C(o, "tau_epsilon"), C(o, "tau_tolerance")) +
                             (-lvx * y1 + lvy * x1) / (L * L));
   CHECK(o.control_mode == ControlMode::kNewton);
-  // Boundary: x1(3) = L sin(theta_f), y1(3) = L cos(theta_f), q_f = 10 y1:
-  //   -dL_f/dtheta . (A^T lambda_N + grad q_f) = -(L cos lx1_N - L sin (ly1_N + 10)).
-  const ex thf = Rho(o, "theta_f");
-  CHECK_SAME(o, o.bc[4], XN(o, "x1") - L * GiNaC::sin(thf));
-  CHECK_SAME(o, o.bc[5], XN(o, "y1") - L * GiNaC::cos(thf));
-  CHECK_SAME(o, o.bc[Row(o, "theta_f")],
-             -(L * GiNaC::cos(thf) * LN(o, "x1") - L * GiNaC::sin(thf) * (LN(o, "y1") + 10)));
-  CHECK_SAME(o, o.bc_rho(4, 0), -L * GiNaC::cos(thf));
-  CHECK_SAME(o, o.bc_rho(5, 0), L * GiNaC::sin(thf));
+  // Boundary maps from the physical coordinates (theta_f, r_f, rdot_f) at the final end:
+  //   x1 = r sin(th), y1 = r cos(th), vx = rdot sin(th), vy = rdot cos(th), q_f = 10 y1.
+  // Each parameter's row is -dL_f/drho . (A(x_N)^T lambda_N + grad q_f): the velocity rows of A
+  // are not the identity, so A(x_N)^T lambda_N mixes lambda_vx and lambda_vy.
+  REQUIRE(o.r() == 3);
+  const ex thf = Rho(o, "theta_f"), rf = Rho(o, "r_f"), rdf = Rho(o, "rdot_f");
+  const ex S = GiNaC::sin(thf), Co = GiNaC::cos(thf);
+  CHECK_SAME(o, o.bc[4], XN(o, "x1") - rf * S);
+  CHECK_SAME(o, o.bc[5], XN(o, "y1") - rf * Co);
+  CHECK_SAME(o, o.bc[6], XN(o, "vx") - rdf * S);
+  CHECK_SAME(o, o.bc[7], XN(o, "vy") - rdf * Co);
+  const ex x1N = XN(o, "x1"), y1N = XN(o, "y1");
+  const ex A22N = m + 4 * al * x1N * x1N, A23N = 4 * al * x1N * y1N, A33N = m + 4 * al * y1N * y1N;
+  const ex nu[4] = {LN(o, "x1"), LN(o, "y1") + 10, A22N * LN(o, "vx") + A23N * LN(o, "vy"),
+                    A23N * LN(o, "vx") + A33N * LN(o, "vy")};
+  CHECK_SAME(o, o.bc[Row(o, "theta_f")], -(rf * Co * nu[0] - rf * S * nu[1] + rdf * Co * nu[2] - rdf * S * nu[3]));
+  CHECK_SAME(o, o.bc[Row(o, "r_f")], -(S * nu[0] + Co * nu[1]));
+  CHECK_SAME(o, o.bc[Row(o, "rdot_f")], -(S * nu[2] + Co * nu[3]));
+  CHECK_SAME(o, o.bc_rho(4, ParamIndex(o, "theta_f")), -rf * Co);
+  CHECK_SAME(o, o.bc_rho(5, ParamIndex(o, "theta_f")), rf * S);
+  CHECK_SAME(o, o.bc_rho(4, ParamIndex(o, "r_f")), -S);
+  CHECK_SAME(o, o.bc_yN(Row(o, "rdot_f"), 4 + StateIndex(o, "vx")), -(S * A22N + Co * A23N));
+  // The named parameters' guesses.
+  CHECK_SAME(o, o.param_guess[ParamIndex(o, "theta_f")], 2.3);
+  CHECK_SAME(o, o.param_guess[ParamIndex(o, "r_f")], 1);
 }
 
 TEST_CASE("pendulum in theta: constant non-identity A, transversality of the free angle", "[symbolic]") {
@@ -387,16 +403,36 @@ TEST_CASE("pendulum in theta and in natural coordinates agree: same acceleration
   }
 }
 
-TEST_CASE("periodic (cyclic states): rows lambda(0) - lambda(1), closed-form control", "[symbolic]") {
+TEST_CASE("periodic (examples/periodic.yaml): cyclic x2, phase pinned by x1(0) = x1(1) = 0", "[symbolic]") {
   Ocp o = Derived(ExamplePath("periodic.yaml"));
   const ex x1 = X(o, "x1"), x2 = X(o, "x2"), u = U(o, "u"), b = C(o, "b");
   const ex l1 = Lam(o, "x1"), l2 = Lam(o, "x2");
-  REQUIRE(o.r() == 2);
+  REQUIRE(o.r() == 1);
   CHECK_SAME(o, o.lagrange, (x1 * x1 + GiNaC::pow(x2, 4)) / 4 - x2 * x2 / 2 + b * u * u / 2);
   CHECK_SAME(o, o.n_vec[0], x1 / 2);
   CHECK_SAME(o, o.n_vec[1], GiNaC::pow(x2, 3) - x2 - l1);
   CHECK_SAME(o, o.g[0], b * u - l2);
   CHECK_SAME(o, o.u_closed[0], l2 / b);
+  const ex r2 = Rho(o, "x2_cyclic");
+  CHECK_SAME(o, o.bc[0], X0(o, "x1"));
+  CHECK_SAME(o, o.bc[1], X0(o, "x2") - r2);
+  CHECK_SAME(o, o.bc[2], XN(o, "x1"));
+  CHECK_SAME(o, o.bc[3], XN(o, "x2") - r2);
+  CHECK_SAME(o, o.bc[Row(o, "x2_cyclic")], L0(o, "x2") - LN(o, "x2"));
+  // The guess of the model file, not the trivial x = 0.
+  CHECK_SAME(o, o.y_guess[0], GiNaC::numeric(1, 10) * GiNaC::sin(2 * GiNaC::Pi * o.z));
+  CHECK(o.param_guess[0].is_equal(X0(o, "x2")));
+}
+
+TEST_CASE("periodic, fully cyclic (cyclic: [x1, x2]): rows lambda(0) - lambda(1) for both", "[symbolic]") {
+  TempDir dir;
+  std::string text = ReadFile(ExamplePath("periodic.yaml"));
+  const auto begin = text.find("boundary:"), end = text.find("guess:");
+  REQUIRE(begin != std::string::npos);
+  REQUIRE(end > begin);
+  text.replace(begin, end - begin, "boundary:\n  cyclic: [x1, x2]\n");
+  Ocp o = Derived(dir.Write("periodic_cyclic.yaml", text));
+  REQUIRE(o.r() == 2);
   const ex r1 = Rho(o, "x1_cyclic"), r2 = Rho(o, "x2_cyclic");
   CHECK_SAME(o, o.bc[0], X0(o, "x1") - r1);
   CHECK_SAME(o, o.bc[1], X0(o, "x2") - r2);
@@ -404,9 +440,9 @@ TEST_CASE("periodic (cyclic states): rows lambda(0) - lambda(1), closed-form con
   CHECK_SAME(o, o.bc[3], XN(o, "x2") - r2);
   CHECK_SAME(o, o.bc[Row(o, "x1_cyclic")], L0(o, "x1") - LN(o, "x1"));
   CHECK_SAME(o, o.bc[Row(o, "x2_cyclic")], L0(o, "x2") - LN(o, "x2"));
-  // The guess of the model file, not the trivial x = 0.
-  CHECK_SAME(o, o.y_guess[0], GiNaC::numeric(1, 10) * GiNaC::sin(2 * GiNaC::Pi * o.z));
+  CHECK(o.boundary_names[4] == "transversality x1_cyclic");
   CHECK(o.param_guess[0].is_equal(X0(o, "x1")));
+  CHECK(o.param_guess[1].is_equal(X0(o, "x2")));
 }
 
 TEST_CASE("cosine-log bound, closed form (examples/bounded_control.yaml)", "[symbolic]") {
