@@ -1,4 +1,4 @@
-// The `costate` command: gen, build, solve, plot. Exit codes: 0 converged (or done), 1 not
+// The `costate` command: gen, build, solve, solvers, plot. Exit codes: 0 converged (or done), 1 not
 // converged (files still written), 2 bad input.
 #include <cstdlib>
 #include <cstring>
@@ -16,6 +16,7 @@ usage:
   costate gen MODEL.yaml -o DIR          write the generated C++ of a model (and a Makefile) to DIR
   costate build MODEL.yaml [--force]     generate and compile the plugin into the cache, print its path
   costate solve MODEL.yaml [options]     solve the optimal control problem
+  costate solvers [NAME]                 list the solver backends and whether each is built in; the options of one
   costate plot OUTDIR                    draw PNG plots of OUTDIR/solution.csv
   costate --help | --version
 
@@ -25,12 +26,16 @@ solve options:
   --data NAME=FILE         table of a data function (CSV z,value); repeatable
   --interpolation KIND     linear (default) or spline, for --data tables
   --guess FILE             start from an earlier solution.csv (any mesh)
-  --tol T                  Newton tolerance on the scaled correction (default 1e-10)
-  --max-iterations K       Newton iteration limit per solve (default 200)
+  --solver NAME            the backend: newton (default), kinsol, ceres (see costate solvers)
+  --solver-option NAME=VALUE
+                           an option of the backend, e.g. globalisation=none for kinsol; repeatable
+                           (costate solvers NAME lists them; an unknown name is an error)
+  --tol T                  newton: tolerance on the scaled correction (default 1e-10)
+  --max-iterations K       iteration limit per solve of any backend (default 200)
   --continuation NAME=A:B  replace the model's continuation by one phase blending NAME from A to B;
                            repeatable (all in one phase)
   --no-continuation        solve once at the constants' values, ignoring the model's continuation
-  --restricted             the restricted acceptance test theta <= 1 - lambda/4
+  --restricted             newton: the restricted acceptance test theta <= 1 - lambda/4
   -o, --output OUTDIR      where to write results (default: out/<model name>)
   --force                  overwrite an OUTDIR that already holds results
   --quiet                  do not print the iteration table
@@ -41,13 +46,17 @@ files written by solve:
   OUTDIR/solution_midpoints.csv  controls at the mesh midpoints, where they are computed
   OUTDIR/summary.json            status, message, objective and its parts, parameters, sensitivities,
                                  iterations per continuation step, residual, timings, solver options
-  OUTDIR/iterations.log          the Newton iteration tables
+  OUTDIR/iterations.log          the iteration tables of the backend
 
 exit codes:
   0  converged          1  not converged (the last iterate is still written)          2  bad input
 )";
 
 }  // namespace
+
+namespace costate::cli {
+int Solvers(const std::vector<std::string>& args);  // solve_command.cpp
+}  // namespace costate::cli
 
 int main(int argc, char** argv) {
   std::vector<std::string> args(argv + 1, argv + argc);
@@ -65,11 +74,12 @@ int main(int argc, char** argv) {
     if (command == "gen") return costate::cli::Gen(args);
     if (command == "build") return costate::cli::Build(args);
     if (command == "solve") return costate::cli::Solve(args);
+    if (command == "solvers") return costate::cli::Solvers(args);
     if (command == "plot") return costate::cli::Plot(args);
   } catch (const std::exception& e) {
     std::cerr << "costate " << command << ": " << e.what() << "\n";
     return 2;
   }
-  std::cerr << "costate: unknown command '" << command << "' (gen, build, solve, plot; see costate --help)\n";
+  std::cerr << "costate: unknown command '" << command << "' (gen, build, solve, solvers, plot; see costate --help)\n";
   return 2;
 }

@@ -1,4 +1,5 @@
-// `costate solve`: model file -> cached plugin -> discretisation -> (continuation +) Newton -> files.
+// `costate solve`: model file -> cached plugin -> discretisation -> (continuation +) a backend chosen
+// by name (newton, kinsol, ceres: adapters/registry) -> files. Also `costate solvers`.
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -8,6 +9,7 @@
 #include <sstream>
 
 #include "commands.hpp"
+#include "costate/adapters/registry.hpp"
 #include "costate/discretisation.hpp"
 #include "costate/errors.hpp"
 #include "costate/newton/continuation.hpp"
@@ -52,7 +54,11 @@ struct SolveArgs {
   std::string interpolation = "linear";
   std::string guess;
   double tol = 1e-10;
+  bool tol_given = false;
   int max_iterations = 200;
+  bool max_iterations_given = false;
+  std::string solver = kDefaultBackend;
+  std::vector<std::pair<std::string, std::string>> solver_options;  // --solver-option NAME=VALUE, in order
   std::vector<ContinuationParameter> continuation;
   bool no_continuation = false;
   bool restricted = false;
@@ -102,10 +108,16 @@ SolveArgs ParseSolveArgs(const std::vector<std::string>& args) {
     } else if (arg == "--tol") {
       a.tol = ParseDouble(value(), "--tol");
       if (!(a.tol > 0)) BadArgument("--tol must be positive");
+      a.tol_given = true;
     } else if (arg == "--max-iterations") {
       double k = ParseDouble(value(), "--max-iterations");
       if (k < 1 || k != std::floor(k)) BadArgument("--max-iterations needs a positive integer");
       a.max_iterations = static_cast<int>(k);
+      a.max_iterations_given = true;
+    } else if (arg == "--solver") {
+      a.solver = value();
+    } else if (arg == "--solver-option") {
+      a.solver_options.push_back(SplitAssignment(value(), "--solver-option"));
     } else if (arg == "--continuation") {
       auto [name, range] = SplitAssignment(value(), "--continuation");
       auto colon = range.find(':');
@@ -163,6 +175,34 @@ bool OutputHoldsResults(const fs::path& dir) {
   return false;
 }
 
+// The backend of --solver with --max-iterations, --tol, --restricted and every --solver-option
+// applied (in that order); nullptr with *why for an unknown or unavailable solver or a bad option.
+std::unique_ptr<SolverBackend> MakeSolveBackend(const SolveArgs& args, std::string* why) {
+  std::unique_ptr<SolverBackend> backend = MakeBackend(args.solver, why);
+  if (!backend) return nullptr;
+  std::string reason;
+  if (!backend->Available(&reason)) {
+    *why = "solver '" + args.solver + "' is not available: " + reason + " (costate solvers lists the backends)";
+    return nullptr;
+  }
+  const bool newton = args.solver == "newton";
+  if ((args.tol_given || args.restricted) && !newton) {
+    *why = std::string(args.tol_given ? "--tol" : "--restricted") + " sets an option of the newton solver; for '" + args.solver +
+           "' use --solver-option (costate solvers " + args.solver + " lists its options)";
+    return nullptr;
+  }
+  if (args.max_iterations_given || newton) {
+    if (!backend->SetOption("max_iterations", std::to_string(args.max_iterations), why)) return nullptr;
+  }
+  if (newton) {
+    if (!backend->SetOption("tolerance", FormatExactDouble(args.tol), why)) return nullptr;
+    if (args.restricted && !backend->SetOption("restricted", "true", why)) return nullptr;
+  }
+  for (const auto& [name, value] : args.solver_options)
+    if (!backend->SetOption(name, value, why)) return nullptr;
+  return backend;
+}
+
 bool SamePath(const fs::path& a, const fs::path& b) {
   std::error_code ec;
   return fs::exists(a) && fs::exists(b) && fs::equivalent(a, b, ec);
@@ -178,6 +218,12 @@ int Solve(const std::vector<std::string>& raw_args) {
     args = ParseSolveArgs(raw_args);
   } catch (const InputError& e) {
     std::cerr << "costate solve: " << e.what() << "\n";
+    return kExitBadInput;
+  }
+  std::string backend_why;
+  std::unique_ptr<SolverBackend> backend = MakeSolveBackend(args, &backend_why);
+  if (!backend) {
+    std::cerr << "costate solve: " << backend_why << "\n";
     return kExitBadInput;
   }
   if (!fs::exists(args.model)) {
@@ -260,14 +306,9 @@ int Solve(const std::vector<std::string>& raw_args) {
   TeeBuffer tee(args.quiet ? nullptr : std::cout.rdbuf(), log_file.rdbuf());
   std::ostream log(&tee);
 
-  NewtonOptions options;
-  options.tolerance = args.tol;
-  options.max_iterations = args.max_iterations;
-  options.restricted = args.restricted;
-  options.print_level = 1;
-  options.log = &log;
-  NewtonSolver solver(options);
-  NewtonSummary last;
+  backend->SetLog(&log, 1);
+  SolveResult last;
+  last.backend = backend->Name();
 
   std::vector<ContinuationPhase> phases;
   if (!args.continuation.empty()) {
@@ -305,12 +346,19 @@ int Solve(const std::vector<std::string>& raw_args) {
         return false;
       }
     };
-    callbacks.solve_from = NewtonSolveFrom(&solver, disc.get(), &last);
+    callbacks.solve_from = [&](std::vector<double>* zz) {
+      last = backend->Solve(*disc, zz);
+      SolveOutcome outcome;
+      outcome.converged = last.Converged();
+      outcome.iterations = last.iterations;
+      if (!outcome.converged) outcome.message = last.message;
+      return outcome;
+    };
     continuation = RunContinuation(copt, phases, callbacks, &z);
     converged = continuation.Completed() && last.Converged();
     message = continuation.Completed() ? last.message : continuation.message;
   } else {
-    last = solver.Solve(*disc, &z);
+    last = backend->Solve(*disc, &z);
     converged = last.Converged();
     message = last.message;
   }
@@ -331,7 +379,7 @@ int Solve(const std::vector<std::string>& raw_args) {
   JsonWriter j;
   j.BeginObject();
   j.Field("status", converged ? "converged" : "not converged");
-  j.Field("newton_status", ToString(last.status));
+  j.Field("solver_status", ToString(last.status));
   j.Field("message", converged ? std::string("converged") : message);
   j.BeginObject("model").Field("name", problem.Name()).Field("file", args.model).Field("hash", problem.Hash())
       .Field("plugin", build.plugin_path).EndObject();
@@ -355,28 +403,34 @@ int Solve(const std::vector<std::string>& raw_args) {
   j.EndObject();
   j.BeginObject("mesh").Field("intervals", disc->NumIntervals()).Field("unknowns", disc->Size())
       .Field("jacobian_nonzeros", disc->JacobianPattern().nnz()).EndObject();
-  j.BeginObject("newton")
-      .Field("iterations", last.iterations)
-      .Field("jacobian_evaluations", last.jacobian_evaluations)
-      .Field("residual_evaluations", last.residual_evaluations)
-      .Field("final_scaled_correction", last.final_scaled_correction)
-      .Field("final_scaled_residual", last.final_scaled_residual)
-      .EndObject();
   j.BeginArray("continuation");
   for (const auto& s : continuation.steps)
     j.BeginObject().Field("phase", continuation.phases.size() > static_cast<size_t>(s.phase) ? continuation.phases[s.phase].name : "")
         .Field("s", s.s).Field("converged", s.converged).Field("iterations", s.iterations).EndObject();
   j.EndArray();
-  j.Field("total_newton_iterations", phases.empty() ? last.iterations : continuation.total_iterations);
-  j.BeginObject("solver").Field("name", "newton").Field("linear_solver", last.linear_solver);
-  j.BeginObject("options").Field("tolerance", options.tolerance).Field("max_iterations", options.max_iterations)
-      .Field("lambda_min", options.lambda_min).Field("relaxed_acceptance", options.relaxed_acceptance)
-      .Field("restricted", options.restricted).EndObject();
+  j.Field("total_iterations", phases.empty() ? last.iterations : continuation.total_iterations);
+  // The backend of the last solve: our status beside its own code, the options used, its figures.
+  j.BeginObject("solver")
+      .Field("name", backend->Name())
+      .Field("status", ToString(last.status))
+      .Field("backend_code", last.backend_code)
+      .Field("backend_code_name", last.backend_code_name)
+      .Field("message", last.message)
+      .Field("iterations", last.iterations)
+      .Field("residual_evaluations", last.residual_evaluations)
+      .Field("jacobian_evaluations", last.jacobian_evaluations)
+      .Field("initial_scaled_residual", last.initial_scaled_residual)
+      .Field("final_scaled_residual", last.final_scaled_residual);
+  j.BeginObject("options");
+  for (const auto& [name, value] : backend->OptionValues()) j.Field(name, value);
+  j.EndObject();
+  j.BeginObject("details");
+  for (const auto& [name, value] : last.details) j.Field(name, value);
+  j.EndObject();
   j.EndObject();
   j.BeginObject("timings_seconds").Field("setup", setup_seconds).Field("generate", build.generate_seconds)
       .Field("compile", build.compile_seconds).Field("solve", solve_seconds)
-      .Field("evaluation", last.timings.evaluation).Field("factorisation", last.timings.factorisation)
-      .Field("linear_solve", last.timings.solve).EndObject();
+      .Field("evaluation", last.timings.evaluation).Field("solver", last.timings.solver).EndObject();
   j.EndObject();
   std::ofstream(outdir / "summary.json") << j.str();
 
@@ -387,6 +441,42 @@ int Solve(const std::vector<std::string>& raw_args) {
   if (!st.ok()) std::cerr << "costate solve: could not write the solution: " << st.message << "\n";
   if (!converged) std::cerr << "costate solve: not converged: " << message << "\n";
   return converged ? kExitConverged : kExitNotConverged;
+}
+
+// `costate solvers`: every backend with its availability; `costate solvers NAME`: its options.
+int Solvers(const std::vector<std::string>& args) {
+  if (args.size() > 1) {
+    std::cerr << "costate solvers: expected at most one solver name\n";
+    return kExitBadInput;
+  }
+  if (args.empty()) {
+    for (const BackendInfo& b : ListBackends()) {
+      std::string line = b.name;
+      line.resize(std::max<size_t>(line.size() + 1, 8), ' ');
+      line += b.available ? "available    " : "unavailable  ";
+      line += b.description;
+      if (!b.available) line += " (" + b.reason + ")";
+      if (b.name == kDefaultBackend) line += " [default]";
+      std::cout << line << "\n";
+    }
+    std::cout << "options of one solver: costate solvers NAME; set them with costate solve --solver NAME --solver-option OPTION=VALUE\n";
+    return kExitConverged;
+  }
+  std::string why;
+  std::unique_ptr<SolverBackend> backend = MakeBackend(args[0], &why);
+  if (!backend) {
+    std::cerr << "costate solvers: " << why << "\n";
+    return kExitBadInput;
+  }
+  std::string reason;
+  const bool available = backend->Available(&reason);
+  std::cout << backend->Name() << ": " << backend->Description() << (available ? "" : " (unavailable: " + reason + ")") << "\n";
+  for (const OptionEntry& e : backend->Options().Entries()) {
+    std::string line = "  " + e.name + " = " + e.get();
+    line.resize(std::max<size_t>(line.size() + 2, 44), ' ');
+    std::cout << line << e.help << " (" << e.type << ")\n";
+  }
+  return kExitConverged;
 }
 
 }  // namespace costate::cli

@@ -302,13 +302,16 @@ SolveResult CeresBackend::Solve(NonlinearSystem& system, std::vector<double>* z)
   }
   std::vector<double> w;
   if (!ScalingWeights(system, z->data(), &w, &why)) return finish(SolveStatus::kInvalidInput, why);
-  std::vector<double> row_scale;
+  std::vector<double> row_scale, row_norm;
   RowScales(pattern, shared.values().data(), w, &row_scale);
+  RowScales(pattern, shared.values().data(), std::vector<double>(n, 1.0), &row_norm);
   double initial = 0.0;
   for (int i = 0; i < n; ++i) {
     const double s = row_scale[i] > 0.0 ? row_scale[i] : 1.0;
     initial = std::max(initial, std::fabs(shared.f()[i]) / s);
-    shared.scale()[i] = options_.row_scaling ? 1.0 / s : 1.0;
+    shared.scale()[i] = options_.row_scaling == "rows"        ? 1.0 / s
+                        : options_.row_scaling == "row_norms" ? 1.0 / (row_norm[i] > 0.0 ? row_norm[i] : 1.0)
+                                                              : 1.0;
   }
   result.initial_scaled_residual = initial;
 
@@ -376,6 +379,7 @@ SolveResult CeresBackend::Solve(NonlinearSystem& system, std::vector<double>* z)
   opts.initial_trust_region_radius = options_.initial_trust_region_radius;
   opts.max_trust_region_radius = std::max(opts.max_trust_region_radius, options_.initial_trust_region_radius);
   opts.jacobi_scaling = options_.jacobi_scaling;
+  opts.use_nonmonotonic_steps = options_.nonmonotonic_steps;
   // Trial points the system cannot evaluate (non-finite, domain errors) shrink the region; allow
   // more of them in a row than Ceres' default 5 before FAILURE.
   opts.max_num_consecutive_invalid_steps = 20;
@@ -417,11 +421,13 @@ SolveResult CeresBackend::Solve(NonlinearSystem& system, std::vector<double>* z)
     case ceres::CONVERGENCE:
     case ceres::USER_SUCCESS:
       // A minimum of ||S F|| need not be a root (issue 4): demand a negligible final cost.
-      if (!(monitor.root_test_passed() || summary.final_cost <= options_.max_final_cost_ratio * summary.initial_cost)) {
+      if (!(monitor.root_test_passed() || summary.final_cost <= options_.max_final_cost_ratio * summary.initial_cost ||
+            result.final_scaled_residual <= options_.accept_residual)) {
         status = SolveStatus::kLocalMinimum;
         message += "; but the final cost " + Format(summary.final_cost) + " is " + Format(ratio) +
                    " of the initial cost (above max_final_cost_ratio " + Format(options_.max_final_cost_ratio) +
-                   "): a minimum of the residual norm, not a root";
+                   ") and the scaled residual is " + Format(result.final_scaled_residual) +
+                   ": a minimum of the residual norm, not a root";
       }
       break;
     case ceres::USER_FAILURE:

@@ -47,8 +47,11 @@ bool CeresOptions::IsValid(std::string* why) const {
   if (!non_negative(parameter_tolerance)) return fail("parameter_tolerance must be non-negative");
   if (!non_negative(residual_tolerance)) return fail("residual_tolerance must be non-negative");
   if (!non_negative(max_final_cost_ratio)) return fail("max_final_cost_ratio must be non-negative");
+  if (!non_negative(accept_residual)) return fail("accept_residual must be non-negative");
   if (!(initial_trust_region_radius > 0.0) || !std::isfinite(initial_trust_region_radius))
     return fail("initial_trust_region_radius must be positive");
+  if (row_scaling != "row_norms" && row_scaling != "rows" && row_scaling != "one")
+    return fail("row_scaling must be row_norms, rows or one, got '" + row_scaling + "'");
   if (linear_solver != "sparse_normal_cholesky" && linear_solver != "dense_qr")
     return fail("linear_solver must be sparse_normal_cholesky or dense_qr, got '" + linear_solver + "'");
   if (trust_region_strategy != "levenberg_marquardt" && trust_region_strategy != "dogleg")
@@ -66,7 +69,10 @@ CeresBackend::CeresBackend() {
   table_.AddDouble("residual_tolerance", &o.residual_tolerance, "root test: stop when ||S F||_2 <= this (0: off)");
   table_.AddDouble("max_final_cost_ratio", &o.max_final_cost_ratio,
                    "CONVERGENCE is a root only when final cost <= this * initial cost");
-  table_.AddBool("row_scaling", &o.row_scaling, "scale the rows by 1 / max_j |J_ij| w_j of the first Jacobian");
+  table_.AddDouble("accept_residual", &o.accept_residual, "... or when the final scaled residual is at most this");
+  table_.AddChoice(
+      "row_scaling", {"row_norms", "rows", "one"}, [&o](const std::string& v) { o.row_scaling = v; },
+      [&o] { return o.row_scaling; }, "S: 1 / max_j |J_ij|, 1 / max_j |J_ij| w_j (first Jacobian), or 1");
   table_.AddChoice(
       "linear_solver", {"sparse_normal_cholesky", "dense_qr"}, [&o](const std::string& v) { o.linear_solver = v; },
       [&o] { return o.linear_solver; }, "Solver::Options::linear_solver_type (sparse: SuiteSparse CHOLMOD)");
@@ -76,6 +82,7 @@ CeresBackend::CeresBackend() {
       "Solver::Options::trust_region_strategy_type");
   table_.AddDouble("initial_trust_region_radius", &o.initial_trust_region_radius, "Solver::Options::initial_trust_region_radius");
   table_.AddBool("jacobi_scaling", &o.jacobi_scaling, "Solver::Options::jacobi_scaling (column scaling)");
+  table_.AddBool("nonmonotonic_steps", &o.nonmonotonic_steps, "Solver::Options::use_nonmonotonic_steps");
   table_.AddBool("scalar_blocks", &o.scalar_blocks, "one residual block per equation, one parameter block per unknown");
 }
 

@@ -138,10 +138,14 @@ struct KinsolObjects {
   }
 };
 
+// KINSOL's own name of a flag. KINGetReturnFlagName (its string is malloc'ed: freed here) says
+// "NONE" for flags it does not know (6.4 misses KIN_REPTD_SYSFUNC_ERR, KIN_FIRST_SYSFUNC_ERR and
+// others); our table of kinsol.h fills those in.
 std::string FlagName(int flag) {
-  char* name = KINGetReturnFlagName(flag);  // malloc'ed by SUNDIALS
-  std::string s = name ? name : KinsolFlagName(flag);
+  char* name = KINGetReturnFlagName(flag);
+  std::string s = name ? name : "";
   std::free(name);
+  if (s.empty() || s == "NONE") s = KinsolFlagName(flag);
   return s;
 }
 
@@ -210,8 +214,14 @@ SolveResult KinsolBackend::Solve(NonlinearSystem& system, std::vector<double>* z
     const double s = row_scale[i] > 0.0 ? row_scale[i] : 1.0;
     initial = std::max(initial, std::fabs(f0[i]) / s);
     if (options_.function_scaling == KinsolFunctionScaling::kRows) data.fscale[i] = 1.0 / s;
+
   }
   result.initial_scaled_residual = initial;
+  if (options_.function_scaling == KinsolFunctionScaling::kRowNorms) {
+    std::vector<double> unit(n, 1.0), norms;
+    RowScales(pattern, data.values.data(), unit, &norms);
+    for (int i = 0; i < n; ++i) data.fscale[i] = norms[i] > 0.0 ? 1.0 / norms[i] : 1.0;
+  }
 
   KinsolObjects k;
   auto check = [&](int flag, const char* call) -> bool {
@@ -238,9 +248,12 @@ SolveResult KinsolBackend::Solve(NonlinearSystem& system, std::vector<double>* z
     scaled_start += ((*z)[i] * us[i]) * ((*z)[i] * us[i]);
   }
   // KINSOL's default maximum step, 1000 ||u_scale u0||_2, is 0 from a zero start (architecture.md).
+  // Even a "large" multiple of sqrt(n) is too small here: a costate that starts at 0 has the
+  // weight of its threshold (1e-6), so a first correction of O(1) is 1e6 in the scaled norm. The
+  // line search is the globalisation, so the default is no practical limit.
   const double max_step = options_.max_newton_step > 0.0
                               ? options_.max_newton_step
-                              : 1e3 * std::max(std::sqrt(static_cast<double>(n)), std::sqrt(scaled_start));
+                              : 1e30 * std::max(std::sqrt(static_cast<double>(n)), std::sqrt(scaled_start));
   void* mem = k.memory;
   const bool ok = check(KINSetErrHandlerFn(mem, ErrorHandler, &data), "KINSetErrHandlerFn") &&
                   check(KINSetInfoHandlerFn(mem, InfoHandler, &data), "KINSetInfoHandlerFn") &&
@@ -301,7 +314,9 @@ SolveResult KinsolBackend::Solve(NonlinearSystem& system, std::vector<double>* z
          << Format(max_step) << "\n"
          << "  strategy " << (strategy == KIN_NONE ? "KIN_NONE" : "KIN_LINESEARCH") << ", max setup calls "
          << options_.max_setup_calls << ", function scaling "
-         << (options_.function_scaling == KinsolFunctionScaling::kRows ? "rows" : "one") << "\n";
+         << (options_.function_scaling == KinsolFunctionScaling::kRows       ? "rows"
+             : options_.function_scaling == KinsolFunctionScaling::kRowNorms ? "row_norms" : "one")
+         << "\n";
   if (!data.errors.empty()) report << "  KINSOL errors: " << data.errors << "\n";
   result.report = report.str();
 
@@ -313,15 +328,20 @@ SolveResult KinsolBackend::Solve(NonlinearSystem& system, std::vector<double>* z
     case KIN_INITIAL_GUESS_OK: message += "the start point already satisfies the tolerance"; break;
     case KIN_STEP_LT_STPTOL:
     case KIN_WARNING:
-      if (result.final_scaled_residual <= options_.step_tolerance_residual) {
-        message += "the scaled step fell below step_tolerance at a root (scaled residual " +
-                   Format(result.final_scaled_residual) + ")";
+    case KIN_LINESEARCH_NONCONV: {
+      const char* what = flag == KIN_LINESEARCH_NONCONV ? "the line search found no sufficiently distinct iterate"
+                                                        : "the scaled step fell below step_tolerance";
+      if (result.final_scaled_residual <= options_.accept_residual) {
+        status = SolveStatus::kConverged;
+        message += std::string(what) + " at a root: scaled residual " + Format(result.final_scaled_residual) +
+                   " <= accept_residual (function_tolerance is below the rounding level)";
       } else {
         status = SolveStatus::kNoProgress;
-        message += "the scaled step fell below step_tolerance but the scaled residual is " +
-                   Format(result.final_scaled_residual) + " (stalled)";
+        message += std::string(what) + " with the scaled residual at " + Format(result.final_scaled_residual) +
+                   " (stalled)";
       }
       break;
+    }
     case KIN_LSETUP_FAIL: {
       if (data.jacobian_failed) {
         status = SolveStatus::kEvaluationFailed;

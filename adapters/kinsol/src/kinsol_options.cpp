@@ -16,7 +16,7 @@ namespace costate {
   X(KIN_ILL_INPUT, -2, kInvalidInput)                                   \
   X(KIN_NO_MALLOC, -3, kInternalError)                                  \
   X(KIN_MEM_FAIL, -4, kInternalError)                                   \
-  X(KIN_LINESEARCH_NONCONV, -5, kNoProgress)                            \
+  X(KIN_LINESEARCH_NONCONV, -5, kNoProgress) /* refined on the residual */ \
   X(KIN_MAXITER_REACHED, -6, kIterationLimit)                           \
   X(KIN_MXNEWT_5X_EXCEEDED, -7, kDiverging)                             \
   X(KIN_LINESEARCH_BCFAIL, -8, kNoProgress)                             \
@@ -68,7 +68,7 @@ bool KinsolOptions::IsValid(std::string* why) const {
     return fail("function_tolerance must be positive, got " + std::to_string(function_tolerance));
   if (!(step_tolerance > 0.0) || !std::isfinite(step_tolerance))
     return fail("step_tolerance must be positive, got " + std::to_string(step_tolerance));
-  if (!(step_tolerance_residual >= 0.0)) return fail("step_tolerance_residual must be non-negative");
+  if (!(accept_residual >= 0.0)) return fail("accept_residual must be non-negative");
   if (max_iterations < 1) return fail("max_iterations must be at least 1, got " + std::to_string(max_iterations));
   if (max_setup_calls < 1) return fail("max_setup_calls must be at least 1, got " + std::to_string(max_setup_calls));
   if (!(max_newton_step >= 0.0) || !std::isfinite(max_newton_step))
@@ -83,8 +83,8 @@ KinsolBackend::KinsolBackend() {
   KinsolOptions& o = options_;
   table_.AddDouble("function_tolerance", &o.function_tolerance, "KINSetFuncNormTol: success when ||fscale F||_inf <= this");
   table_.AddDouble("step_tolerance", &o.step_tolerance, "KINSetScaledStepTol: stop when the relative step is below this");
-  table_.AddDouble("step_tolerance_residual", &o.step_tolerance_residual,
-                   "KIN_STEP_LT_STPTOL counts as converged when the scaled residual is at most this");
+  table_.AddDouble("accept_residual", &o.accept_residual,
+                   "KIN_STEP_LT_STPTOL or KIN_LINESEARCH_NONCONV count as converged at a scaled residual <= this");
   table_.AddInt("max_iterations", &o.max_iterations, "KINSetNumMaxIters");
   table_.AddInt("max_setup_calls", &o.max_setup_calls, "KINSetMaxSetupCalls: 1 = exact Newton, 10 = KINSOL's modified Newton");
   table_.AddDouble("max_newton_step", &o.max_newton_step, "KINSetMaxNewtonStep (scaled 2-norm); 0 = automatic, no practical limit");
@@ -95,10 +95,16 @@ KinsolBackend::KinsolBackend() {
       [&o] { return std::string(o.globalisation == KinsolGlobalisation::kNone ? "none" : "linesearch"); },
       "KIN_LINESEARCH or KIN_NONE (full Newton steps)");
   table_.AddChoice(
-      "function_scaling", {"rows", "one"},
-      [&o](const std::string& v) { o.function_scaling = v == "one" ? KinsolFunctionScaling::kOne : KinsolFunctionScaling::kRows; },
-      [&o] { return std::string(o.function_scaling == KinsolFunctionScaling::kOne ? "one" : "rows"); },
-      "fscale: 1 / row norms of the first Jacobian (scaled by the weights), or 1");
+      "function_scaling", {"row_norms", "rows", "one"},
+      [&o](const std::string& v) {
+        o.function_scaling = v == "one" ? KinsolFunctionScaling::kOne
+                             : v == "row_norms" ? KinsolFunctionScaling::kRowNorms : KinsolFunctionScaling::kRows;
+      },
+      [&o] {
+        return std::string(o.function_scaling == KinsolFunctionScaling::kOne        ? "one"
+                           : o.function_scaling == KinsolFunctionScaling::kRowNorms ? "row_norms" : "rows");
+      },
+      "fscale: 1 / row norms of the first Jacobian, the same weighted by the scaling weights, or 1");
   table_.AddInt("kinsol_print_level", &o.kinsol_print_level, "KINSetPrintLevel 0..3 (KINSOL's own output, stdout)");
 }
 

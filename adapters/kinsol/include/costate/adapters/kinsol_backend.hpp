@@ -29,30 +29,38 @@ enum class KinsolGlobalisation {
   kNone,        // KIN_NONE: full Newton steps
 };
 enum class KinsolFunctionScaling {
-  kRows,  // f_scale_i = 1 / max_j (|J_ij| w_j) of the Jacobian at the start
+  // f_scale_i = 1 / max_j |J_ij| of the Jacobian at the start (the default). Measured on the
+  // example models, it is the only choice with which the line search converged on all of them
+  // (tests/adapters): the weighted variant below inherits the threshold weight 1e-6 of costates that
+  // start at zero, which overweights the costate rows in KINSOL's merit function ||f_scale F||^2.
+  kRowNorms,
+  kRows,  // f_scale_i = 1 / max_j (|J_ij| w_j): the common scaled residual at the start
   kOne,   // f_scale = 1
 };
 
 struct KinsolOptions {
-  // KINSetFuncNormTol: success when ||f_scale F||_inf <= this. With row scaling it is the common
-  // scaled residual (SolveResult::final_scaled_residual) at the first Jacobian.
+  // KINSetFuncNormTol: success when ||f_scale F||_inf <= this (with the default row norms: the
+  // correction equation i alone asks of its most sensitive unknown, in the unknowns' units).
   double function_tolerance = 1e-13;
   // KINSetScaledStepTol: KINSOL stops (KIN_STEP_LT_STPTOL) when the relative step
   // max_i |du_i| / (|u_i| + w_i) is below this.
   double step_tolerance = 1e-15;
-  // KIN_STEP_LT_STPTOL is reported as converged when the final scaled residual is at most this
-  // (the step is tiny because the iterate is a root), otherwise as NoProgress (stalled).
-  double step_tolerance_residual = 1e-9;
+  // KIN_STEP_LT_STPTOL and KIN_LINESEARCH_NONCONV are reported as converged when the final scaled
+  // residual (SolveResult::final_scaled_residual) is at most this: the iterate is a root to rounding
+  // and only function_tolerance was below the rounding level of ||f_scale F||. Otherwise they are
+  // NoProgress (stalled away from a root).
+  double accept_residual = 1e-11;
   int max_iterations = 200;  // KINSetNumMaxIters
   // KINSetMaxSetupCalls: 1 is exact Newton (a Jacobian every iteration); KINSOL's own default 10
   // is modified Newton.
   int max_setup_calls = 1;
-  // KINSetMaxNewtonStep in the u_scale-scaled 2-norm; 0: 1e3 max(sqrt(n), ||u_scale z0||_2),
-  // i.e. no practical limit (KINSOL's default is 0 from a zero start).
+  // KINSetMaxNewtonStep in the u_scale-scaled 2-norm; 0: 1e30 max(sqrt(n), ||u_scale z0||_2),
+  // i.e. no practical limit (KINSOL's default is 0 from a zero start, and a zero costate has the
+  // weight of its threshold, so an O(1) first correction is already 1e6 in this norm).
   double max_newton_step = 0.0;
   int max_beta_fails = 10;  // KINSetMaxBetaFails: line-search beta-condition failures
   KinsolGlobalisation globalisation = KinsolGlobalisation::kLineSearch;
-  KinsolFunctionScaling function_scaling = KinsolFunctionScaling::kRows;
+  KinsolFunctionScaling function_scaling = KinsolFunctionScaling::kRowNorms;
   // KINSOL's own information output (KINSetPrintLevel 0..3) to stdout; 0 here, the backend's
   // iteration lines go to SetLog's stream.
   int kinsol_print_level = 0;
@@ -66,9 +74,11 @@ struct KinsolOptions {
 const char* KinsolFlagName(int flag);
 // Every flag of kinsol.h 6.4, for tests and documentation.
 const std::vector<int>& KinsolFlags();
-// Our status for a KINSOL flag before the backend refines it (KIN_STEP_LT_STPTOL: Converged here,
-// NoProgress when the residual is not small; KIN_LSETUP_FAIL: SingularJacobian when KLU says
-// singular, EvaluationFailed when the Jacobian callback failed).
+// Our status for a KINSOL flag before the backend refines it on what the flag alone cannot say:
+// KIN_STEP_LT_STPTOL (Converged here) and KIN_LINESEARCH_NONCONV (NoProgress here) become
+// Converged or NoProgress by KinsolOptions::accept_residual; KIN_LSETUP_FAIL (LinearSolverFailed
+// here) becomes SingularJacobian when KLU says singular, EvaluationFailed when the Jacobian
+// callback failed.
 SolveStatus KinsolFlagToStatus(int flag);
 
 class KinsolBackend final : public SolverBackend {
