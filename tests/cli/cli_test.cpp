@@ -162,3 +162,14 @@ TEST_CASE("gen writes deterministic sources; --help documents the exit codes", "
   CHECK(help.output.find("0  converged          1  not converged (the last iterate is still written)          2  bad input") !=
         std::string::npos);
 }
+
+#include "costate/problem.hpp"
+#include "costate/symbolic/generator.hpp"
+
+TEST_CASE("costate_add_model builds a loadable plugin at build time with the model's hash", "[cli]") {
+  const std::string model = Example("dadebo");
+  costate::Problem problem = costate::Problem::Load(COSTATE_CMAKE_PLUGIN, costate::symbolic::ModelHash(model));
+  CHECK(problem.Name() == "dadebo");
+  CHECK(problem.NumStates() == 1);
+  CHECK(problem.NumControls() == 1);
+}
