@@ -18,6 +18,7 @@ usage:
   costate solve MODEL.yaml [options]     solve the optimal control problem
   costate solvers [NAME]                 list the solver backends and whether each is built in; the options of one
   costate plot OUTDIR                    draw PNG plots of OUTDIR/solution.csv
+  costate verify --shooting OUTDIR       check a solve by IDAS shooting from its nodes (verify options)
   costate --help | --version
 
 solve options:
@@ -40,6 +41,15 @@ solve options:
   --force                  overwrite an OUTDIR that already holds results
   --quiet                  do not print the iteration table
   --cache DIR              plugin cache directory (default: $COSTATE_CACHE_DIR or ~/.cache/costate)
+
+verify options (costate verify --shooting OUTDIR; reads OUTDIR/summary.json and solution.csv):
+  --window M               intervals per shooting window (default 4)
+  --rtol R, --atol A       IDAS tolerances (default 1e-10, 1e-12)
+  --threshold T            pass when the max scaled defect is below T (default 1e-4)
+  --max-steps K            IDAS steps per window (default 50000)
+  --model FILE             the model file, when summary.json's path does not resolve from here
+  --data NAME=FILE         table of a data function, as for solve; --interpolation, --cache, --quiet too
+  writes OUTDIR/verify_shooting.json; exit 0 passed, 1 defect above T or a window failed, 2 bad input
 
 files written by solve:
   OUTDIR/solution.csv            independent variable, states, costates lambda_<state>, controls (at nodes)
@@ -76,6 +86,7 @@ int main(int argc, char** argv) {
     if (command == "solve") return costate::cli::Solve(args);
     if (command == "solvers") return costate::cli::Solvers(args);
     if (command == "plot") return costate::cli::Plot(args);
+    if (command == "verify") return costate::cli::Verify(args);
   } catch (const std::exception& e) {
     std::cerr << "costate " << command << ": " << e.what() << "\n";
     return 2;

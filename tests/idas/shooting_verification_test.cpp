@@ -200,6 +200,21 @@ TEST_CASE("a non-finite residual during the integration is reported with its win
   CHECK_THAT(r.message, Catch::Contains("2 of 3 windows failed; first: window 1"));
 }
 
+TEST_CASE("shooting checks the flow only: Dadebo's solution passes for Hager, the boundary residual tells them apart",
+          "[adapter][idas]") {
+  // Hager with v = u + x/2 is x' = v, cost v^2 + x^2: Dadebo's Hamiltonian flow in (x, lambda).
+  // Dadebo fixes x(1) = 1, Hager leaves it free (lambda(1) = 0).
+  const costate::Problem dadebo = LoadExample("dadebo"), hager = LoadExample("hager");
+  const Solved s = Solve(dadebo, 100);
+  const costate::ShootingReport own = Verify(dadebo, s, 4), other = Verify(hager, s, 4);
+  REQUIRE(own.Passed());
+  CHECK(other.Passed());
+  CHECK(other.max_defect == Approx(own.max_defect).epsilon(1e-3));
+  CHECK(own.boundary_residual < 1e-10);
+  INFO(other.boundary_worst);
+  CHECK(other.boundary_residual > 0.1);
+}
+
 TEST_CASE("bad input is an InputError: another model's solution, a wrong domain, invalid options", "[adapter][idas]") {
   const costate::Problem dadebo = LoadExample("dadebo"), osc = LoadExample("oscillator");
   const Solved s = Solve(dadebo, 20);

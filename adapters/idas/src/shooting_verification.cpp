@@ -345,6 +345,7 @@ ShootingReport ShootingVerification::Run(const Solution& solution) {
     }
     report.windows.push_back(std::move(w));
   }
+  report.boundary_residual = BoundaryResidual(solution, &report.boundary_worst);
   report.ok = report.failed_windows == 0;
   report.rms_defect = count > 0 ? std::sqrt(sum_sq / count) : 0.0;
   if (report.ok) {
@@ -358,6 +359,51 @@ ShootingReport ShootingVerification::Run(const Solution& solution) {
                      " windows failed; first: " + report.message;
   }
   return report;
+}
+
+double ShootingVerification::BoundaryResidual(const Solution& solution, std::string* worst) const {
+  const int ny = problem_.NumY(), r = problem_.NumParams(), nd = problem_.NumData();
+  worst->clear();
+  std::vector<double> d0(nd), dN(nd), dd(nd), out(problem_.NumBoundaryRows(), 0.0);
+  for (int j = 0; j < nd; ++j) {
+    const DataTable& t = data_.at(problem_.DataNames()[j]);
+    t.Evaluate(solution.nodes.front(), &d0[j], &dd[j]);
+    t.Evaluate(solution.nodes.back(), &dN[j], &dd[j]);
+  }
+  costate_boundary_point bp{};
+  bp.y0 = solution.y.data();
+  bp.yN = solution.y.data() + static_cast<size_t>(solution.Intervals()) * ny;
+  bp.c = constants_.data();
+  bp.d0 = d0.data();
+  bp.dN = dN.data();
+  // Without rho (a solution read from CSV alone), guessed from the ends as the Discretisation does.
+  std::vector<double> rho = solution.rho;
+  const bool guessed = static_cast<int>(rho.size()) != r;
+  if (guessed) {
+    rho.assign(r, 0.0);
+    const int rc = r > 0 ? problem_.Model().eval_param_guess(&bp, rho.data()) : 0;
+    if (rc != 0) {
+      *worst = "rho unknown (eval_param_guess failed with code " + std::to_string(rc) + ")";
+      return kNaN;
+    }
+  }
+  bp.rho = rho.data();
+  const int rc = problem_.Model().eval_bc(&bp, out.data());
+  if (rc != 0) {
+    *worst = "eval_bc failed with code " + std::to_string(rc);
+    return kNaN;
+  }
+  double max = 0.0;
+  for (int i = 0; i < problem_.NumBoundaryRows(); ++i) {
+    const double a = std::fabs(out[i]);
+    if (!(a <= max)) {  // also NaN
+      max = a;
+      *worst = problem_.BoundaryNames()[i];
+      if (!std::isfinite(a)) break;
+    }
+  }
+  if (guessed && r > 0) *worst += std::string(worst->empty() ? "" : ", ") + "rho guessed from the ends";
+  return max;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -387,6 +433,8 @@ std::string ShootingReport::Table() const {
     s << line;
   }
   s << "overall: " << message << "\n";
+  s << "boundary conditions (not part of the verdict): max |bc| = " << Num(boundary_residual, 3)
+    << (boundary_worst.empty() ? "" : " (" + boundary_worst + ")") << "\n";
   for (const ShootingWindow& w : windows)
     if (!w.ok) s << "  " << w.message << "\n";
   return s.str();

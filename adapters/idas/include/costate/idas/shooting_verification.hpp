@@ -82,6 +82,12 @@ struct ShootingReport {
   int worst_window = -1;
   int failed_windows = 0;
   std::string message;            // one line: the verdict, or the first failure
+  // Shooting checks the differential equations only (two models with the same Hamiltonian flow
+  // pass alike); the boundary rows bc(y_0, y_N, rho) at the solution's ends are reported beside
+  // it, not part of Passed(): max |bc_i| and its row; rho from the solution, else guessed from
+  // the ends (eval_param_guess, as the Discretisation does).
+  double boundary_residual = 0.0;
+  std::string boundary_worst;
   std::vector<ShootingWindow> windows;
   ShootingOptions options;
 
@@ -114,6 +120,7 @@ class ShootingVerification {
 
  private:
   struct Integrator;
+  double BoundaryResidual(const Solution& solution, std::string* worst) const;
   Problem problem_;
   std::vector<double> constants_;
   DataTables data_;

@@ -1,0 +1,446 @@
+// `costate verify --shooting OUTDIR`: IDAS shooting verification of a solve's results (method.md
+// section 7, adapters/idas). Reads OUTDIR/summary.json (model file, constants, parameters) and
+// OUTDIR/solution.csv, rebuilds the plugin (cached), integrates the necessary conditions from the
+// nodes over windows of intervals, prints the defect per window, writes OUTDIR/verify_shooting.json.
+// Exit codes: 0 the max scaled defect is below the threshold, 1 it is not (or a window failed),
+// 2 bad input (missing files, unreadable summary, unknown names, a build without IDAS).
+#include <cctype>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "commands.hpp"
+#include "costate/data_table.hpp"
+#include "costate/did_you_mean.hpp"
+#include "costate/errors.hpp"
+#include "costate/problem.hpp"
+#include "costate/solution.hpp"
+#include "costate/symbolic/generator.hpp"
+#include "json_writer.hpp"
+#ifdef COSTATE_WITH_IDAS
+#include "costate/idas/shooting_verification.hpp"
+#endif
+
+namespace costate::cli {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// ---- a small JSON reader for summary.json (objects, arrays, strings, numbers, true/false/null) ----
+
+struct Json {
+  enum class Type { kNull, kBool, kNumber, kString, kArray, kObject } type = Type::kNull;
+  bool boolean = false;
+  double number = 0.0;
+  std::string string;
+  std::vector<Json> array;
+  std::vector<std::pair<std::string, Json>> object;
+
+  const Json* Find(const std::string& key) const {
+    if (type != Type::kObject) return nullptr;
+    for (const auto& [k, v] : object)
+      if (k == key) return &v;
+    return nullptr;
+  }
+};
+
+class JsonParser {
+ public:
+  JsonParser(std::string text, std::string origin) : s_(std::move(text)), origin_(std::move(origin)) {}
+
+  Json Parse() {
+    Json v = Value();
+    Space();
+    if (i_ != s_.size()) Fail("unexpected text after the JSON value");
+    return v;
+  }
+
+ private:
+  [[noreturn]] void Fail(const std::string& what) const {
+    int line = 1;
+    for (size_t k = 0; k < i_ && k < s_.size(); ++k) line += s_[k] == '\n';
+    throw InputError(origin_ + ":" + std::to_string(line) + ": invalid JSON: " + what);
+  }
+  void Space() {
+    while (i_ < s_.size() && std::isspace(static_cast<unsigned char>(s_[i_]))) ++i_;
+  }
+  bool Eat(char c) {
+    Space();
+    if (i_ < s_.size() && s_[i_] == c) {
+      ++i_;
+      return true;
+    }
+    return false;
+  }
+  void Expect(char c) {
+    if (!Eat(c)) Fail(std::string("expected '") + c + "'");
+  }
+  bool Word(const char* w) {
+    const size_t n = std::char_traits<char>::length(w);
+    if (s_.compare(i_, n, w) != 0) return false;
+    i_ += n;
+    return true;
+  }
+  std::string String() {
+    Expect('"');
+    std::string out;
+    while (true) {
+      if (i_ >= s_.size()) Fail("unterminated string");
+      const char c = s_[i_++];
+      if (c == '"') return out;
+      if (c != '\\') {
+        out += c;
+        continue;
+      }
+      if (i_ >= s_.size()) Fail("unterminated string");
+      const char e = s_[i_++];
+      switch (e) {
+        case 'n': out += '\n'; break;
+        case 't': out += '\t'; break;
+        case 'r': out += '\r'; break;
+        case 'b': out += '\b'; break;
+        case 'f': out += '\f'; break;
+        case 'u': {
+          if (i_ + 4 > s_.size()) Fail("bad \\u escape");
+          const unsigned code = static_cast<unsigned>(std::strtoul(s_.substr(i_, 4).c_str(), nullptr, 16));
+          i_ += 4;
+          if (code < 0x80) {
+            out += static_cast<char>(code);
+          } else if (code < 0x800) {
+            out += static_cast<char>(0xC0 | (code >> 6));
+            out += static_cast<char>(0x80 | (code & 0x3F));
+          } else {
+            out += static_cast<char>(0xE0 | (code >> 12));
+            out += static_cast<char>(0x80 | ((code >> 6) & 0x3F));
+            out += static_cast<char>(0x80 | (code & 0x3F));
+          }
+          break;
+        }
+        default: out += e;
+      }
+    }
+  }
+  Json Value() {
+    Space();
+    if (i_ >= s_.size()) Fail("unexpected end of file");
+    Json v;
+    const char c = s_[i_];
+    if (c == '{') {
+      ++i_;
+      v.type = Json::Type::kObject;
+      if (Eat('}')) return v;
+      do {
+        Space();
+        std::string key = String();
+        Expect(':');
+        v.object.emplace_back(std::move(key), Value());
+      } while (Eat(','));
+      Expect('}');
+    } else if (c == '[') {
+      ++i_;
+      v.type = Json::Type::kArray;
+      if (Eat(']')) return v;
+      do v.array.push_back(Value());
+      while (Eat(','));
+      Expect(']');
+    } else if (c == '"') {
+      v.type = Json::Type::kString;
+      v.string = String();
+    } else if (Word("true")) {
+      v.type = Json::Type::kBool;
+      v.boolean = true;
+    } else if (Word("false")) {
+      v.type = Json::Type::kBool;
+    } else if (Word("null")) {
+      v.type = Json::Type::kNull;
+    } else {
+      const char* begin = s_.c_str() + i_;
+      char* end = nullptr;
+      v.number = std::strtod(begin, &end);
+      if (end == begin) Fail("unexpected character '" + std::string(1, c) + "'");
+      v.type = Json::Type::kNumber;
+      i_ += static_cast<size_t>(end - begin);
+    }
+    return v;
+  }
+
+  std::string s_;
+  std::string origin_;
+  size_t i_ = 0;
+};
+
+Json ReadJsonFile(const fs::path& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path.string() + ": cannot be read");
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  return JsonParser(buffer.str(), path.string()).Parse();
+}
+
+// ---- arguments ----
+
+struct VerifyArgs {
+  std::string shooting;  // OUTDIR
+  std::string model;     // overrides summary.json's model file
+  int window = 4;
+  double rtol = 1e-10;
+  double atol = 1e-12;
+  double threshold = 1e-4;
+  long max_steps = 50000;
+  std::vector<std::pair<std::string, std::string>> data;
+  std::string interpolation = "linear";
+  std::string cache;
+  bool quiet = false;
+};
+
+double ParseNumber(const std::string& text, const std::string& what) {
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (text.empty() || *end != '\0' || !std::isfinite(v)) throw InputError(what + ": '" + text + "' is not a number");
+  return v;
+}
+
+VerifyArgs ParseVerifyArgs(const std::vector<std::string>& args) {
+  VerifyArgs a;
+  bool have_mode = false;
+  for (size_t i = 0; i < args.size(); ++i) {
+    const std::string& arg = args[i];
+    auto value = [&]() -> const std::string& {
+      if (i + 1 >= args.size()) throw InputError("option " + arg + " needs a value");
+      return args[++i];
+    };
+    if (arg == "--shooting") {
+      a.shooting = value();
+      have_mode = true;
+    } else if (arg == "--window") {
+      const double m = ParseNumber(value(), "--window");
+      if (m < 1 || m != std::floor(m) || m > 1e9) throw InputError("--window needs a positive number of intervals");
+      a.window = static_cast<int>(m);
+    } else if (arg == "--rtol") {
+      a.rtol = ParseNumber(value(), "--rtol");
+      if (!(a.rtol > 0)) throw InputError("--rtol must be positive");
+    } else if (arg == "--atol") {
+      a.atol = ParseNumber(value(), "--atol");
+      if (!(a.atol > 0)) throw InputError("--atol must be positive");
+    } else if (arg == "--threshold") {
+      a.threshold = ParseNumber(value(), "--threshold");
+      if (!(a.threshold > 0)) throw InputError("--threshold must be positive");
+    } else if (arg == "--max-steps") {
+      const double k = ParseNumber(value(), "--max-steps");
+      if (k < 1 || k != std::floor(k)) throw InputError("--max-steps needs a positive integer");
+      a.max_steps = static_cast<long>(k);
+    } else if (arg == "--model") {
+      a.model = value();
+    } else if (arg == "--data") {
+      const std::string& text = value();
+      const auto eq = text.find('=');
+      if (eq == std::string::npos || eq == 0 || eq + 1 == text.size())
+        throw InputError("--data expects NAME=FILE, got '" + text + "'");
+      a.data.push_back({text.substr(0, eq), text.substr(eq + 1)});
+    } else if (arg == "--interpolation") {
+      a.interpolation = value();
+    } else if (arg == "--cache") {
+      a.cache = value();
+    } else if (arg == "--quiet") {
+      a.quiet = true;
+    } else if (!arg.empty() && arg[0] == '-') {
+      throw InputError("unknown option '" + arg + "'" +
+                       Suggestion(arg, {"--shooting", "--window", "--rtol", "--atol", "--threshold", "--max-steps",
+                                        "--model", "--data", "--interpolation", "--cache", "--quiet"}) +
+                       " (see costate --help)");
+    } else {
+      throw InputError("unexpected argument '" + arg + "': use costate verify --shooting OUTDIR");
+    }
+  }
+  if (!have_mode) throw InputError("verify needs a mode: costate verify --shooting OUTDIR");
+  return a;
+}
+
+}  // namespace
+
+int Verify(const std::vector<std::string>& raw_args) {
+  VerifyArgs args;
+  try {
+    args = ParseVerifyArgs(raw_args);
+  } catch (const InputError& e) {
+    std::cerr << "costate verify: " << e.what() << "\n";
+    return kExitBadInput;
+  }
+#ifndef COSTATE_WITH_IDAS
+  std::cerr << "costate verify --shooting: this costate was built without the IDAS shooting verification "
+               "(SUNDIALS 6.4 with KLU not found, or COSTATE_WITH_IDAS=OFF)\n";
+  return kExitBadInput;
+#else
+  const fs::path outdir(args.shooting);
+  const fs::path summary_path = outdir / "summary.json", solution_path = outdir / "solution.csv";
+  std::unique_ptr<ShootingVerification> check;
+  Solution solution;
+  std::string model_file, summary_hash;
+  symbolic::BuildResult build;
+  std::vector<std::string> notes;
+  try {
+    for (const fs::path& p : {summary_path, solution_path})
+      if (!fs::exists(p)) throw InputError(p.string() + " does not exist (run costate solve -o " + outdir.string() + " first)");
+    const Json summary = ReadJsonFile(summary_path);
+    if (summary.type != Json::Type::kObject) throw InputError(summary_path.string() + ": not a JSON object");
+    const Json* model = summary.Find("model");
+    const Json* file = model ? model->Find("file") : nullptr;
+    if (const Json* hash = model ? model->Find("hash") : nullptr; hash && hash->type == Json::Type::kString)
+      summary_hash = hash->string;
+    model_file = args.model;
+    if (model_file.empty()) {
+      if (!file || file->type != Json::Type::kString)
+        throw InputError(summary_path.string() + ": no model.file (give the model with --model FILE)");
+      model_file = file->string;
+    }
+    if (!fs::exists(model_file))
+      throw InputError("model file " + model_file + " (from " + (args.model.empty() ? summary_path.string() : "--model") +
+                       ") does not exist; run from the directory of the solve or give --model FILE");
+    const symbolic::ModelSettings settings = symbolic::ReadSettings(model_file);
+    symbolic::BuildOptions build_options;
+    build_options.cache_dir = args.cache;
+    build = symbolic::BuildPlugin(model_file, build_options);
+    Problem problem = Problem::Load(build.plugin_path, build.hash);
+    if (!summary_hash.empty() && summary_hash != build.hash)
+      notes.push_back("the model hash " + build.hash + " differs from the solve's " + summary_hash +
+                      " (model file or generator changed since the solve)");
+    if (const Json* status = summary.Find("status"); status && status->type == Json::Type::kString && status->string != "converged")
+      notes.push_back("the solve did not converge (status '" + status->string + "'): the defect measures its last iterate");
+
+    // Constants by name: the solve's values; a name the model does not know is an error.
+    std::vector<double> constants = problem.DefaultConstants();
+    if (const Json* c = summary.Find("constants"); c && c->type == Json::Type::kObject) {
+      std::vector<char> seen(constants.size(), 0);
+      for (const auto& [name, value] : c->object) {
+        const int k = problem.FindConstant(name);
+        if (k < 0)
+          throw InputError(summary_path.string() + ": unknown constant '" + name + "' of model '" + problem.Name() + "'" +
+                           Suggestion(name, problem.ConstantNames()));
+        if (value.type != Json::Type::kNumber)
+          throw InputError(summary_path.string() + ": constant '" + name + "' is not a number");
+        constants[k] = value.number;
+        seen[k] = 1;
+      }
+      for (size_t k = 0; k < seen.size(); ++k)
+        if (!seen[k]) notes.push_back("constant '" + problem.Constants()[k].name + "' not in the summary: its default");
+    } else {
+      notes.push_back("no constants in the summary: the model's defaults");
+    }
+
+    // Data tables: the model file's defaults (relative to it), then --data.
+    std::map<std::string, std::pair<std::string, std::string>> tables;  // name -> (file, interpolation)
+    for (const auto& d : settings.data)
+      if (!d.file.empty())
+        tables[d.name] = {(fs::path(model_file).parent_path() / d.file).string(), d.interpolation.empty() ? "linear" : d.interpolation};
+    for (const auto& [name, f] : args.data) tables[name] = {f, args.interpolation};
+    ShootingVerification::DataTables data;
+    for (const auto& [name, spec] : tables) {
+      if (!fs::exists(spec.first)) throw InputError("data file " + spec.first + " for data function '" + name + "' does not exist");
+      DataTableOptions options;
+      options.interpolation = InterpolationFromString(spec.second);
+      data.emplace(name, DataTable::FromCsv(spec.first, options));
+    }
+
+    solution = Solution::ReadCsv(solution_path.string(), problem, &notes);
+    if (const Json* params = summary.Find("parameters"); params && params->type == Json::Type::kObject) {
+      std::vector<double> rho(problem.NumParams(), std::nan(""));
+      int found = 0;
+      for (const auto& [name, value] : params->object)
+        for (int k = 0; k < problem.NumParams(); ++k)
+          if (problem.ParamNames()[k] == name && value.type == Json::Type::kNumber) {
+            rho[k] = value.number;
+            ++found;
+          }
+      if (found == problem.NumParams()) solution.rho = rho;
+    }
+
+    ShootingOptions options;
+    options.window = args.window;
+    options.rtol = args.rtol;
+    options.atol = args.atol;
+    options.threshold = args.threshold;
+    options.max_steps = args.max_steps;
+    check = std::make_unique<ShootingVerification>(problem, constants, std::move(data), options);
+  } catch (const symbolic::ModelError& e) {
+    std::cerr << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "costate verify: " << e.what() << "\n";
+    return kExitBadInput;
+  }
+
+  ShootingReport report;
+  try {
+    report = check->Run(solution);
+  } catch (const InputError& e) {
+    std::cerr << "costate verify: " << e.what() << "\n";
+    return kExitBadInput;
+  }
+
+  if (!args.quiet) {
+    std::cout << "shooting verification of " << solution_path.string() << " (model " << build.model_name << ", "
+              << solution.Intervals() << " intervals, window " << args.window << ", rtol " << args.rtol << ", atol "
+              << args.atol << ")\n";
+    for (const std::string& note : notes) std::cout << "note: " << note << "\n";
+    std::cout << report.Table();
+  } else {
+    std::cout << report.message << "\n";
+  }
+
+  JsonWriter j;
+  j.BeginObject();
+  j.Field("status", report.Passed() ? "passed" : "failed");
+  j.Field("message", report.message);
+  j.BeginObject("model").Field("name", build.model_name).Field("file", model_file).Field("hash", build.hash)
+      .Field("summary_hash", summary_hash).EndObject();
+  j.Field("solution", solution_path.string());
+  j.Field("intervals", solution.Intervals());
+  j.BeginObject("options").Field("window", args.window).Field("rtol", args.rtol).Field("atol", args.atol)
+      .Field("threshold", args.threshold).Field("max_steps", static_cast<double>(args.max_steps)).EndObject();
+  j.Field("integrated_all_windows", report.ok);
+  j.Field("max_defect", report.max_defect);
+  j.Field("rms_defect", report.rms_defect);
+  j.Field("worst_window", report.worst_window);
+  j.Field("failed_windows", report.failed_windows);
+  j.Field("boundary_residual", report.boundary_residual);
+  j.Field("boundary_worst", report.boundary_worst);
+  j.BeginArray("notes");
+  for (const std::string& note : notes) j.Value(note);
+  j.EndArray();
+  j.BeginArray("windows");
+  for (const ShootingWindow& w : report.windows) {
+    j.BeginObject().Field("index", w.index).Field("first_node", w.first_node).Field("last_node", w.last_node)
+        .Field("z_begin", w.z_begin).Field("z_end", w.z_end).Field("ok", w.ok).Field("flag", w.flag);
+    if (w.ok)
+      j.Field("max_defect", w.max_defect).Field("rms_defect", w.rms_defect).Field("end_defect", w.end_defect)
+          .Field("worst_node", w.worst_node).Field("worst", w.worst_name);
+    else
+      j.Field("message", w.message).Field("failed_at", w.failed_at);
+    j.Field("steps", static_cast<double>(w.steps)).Field("residual_evaluations", static_cast<double>(w.residual_evaluations))
+        .Field("jacobian_evaluations", static_cast<double>(w.jacobian_evaluations)).EndObject();
+  }
+  j.EndArray();
+  j.EndObject();
+  const fs::path json_path = outdir / "verify_shooting.json";
+  std::ofstream out(json_path);
+  out << j.str();
+  if (!out) {
+    std::cerr << "costate verify: cannot write " << json_path.string() << "\n";
+    return kExitBadInput;
+  }
+  if (!args.quiet) std::cout << "written " << json_path.string() << "\n";
+  if (!report.Passed()) std::cerr << "costate verify: " << report.message << "\n";
+  return report.Passed() ? kExitConverged : kExitNotConverged;
+#endif
+}
+
+}  // namespace costate::cli
