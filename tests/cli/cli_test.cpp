@@ -150,6 +150,25 @@ boundary: {initial: {x: 1}, final: {x: 1}}
   CHECK(fs::exists(fs::path(Out("nan")) / "summary.json"));
 }
 
+TEST_CASE("solve: a mass matrix singular at the guess names the node and the dependent rows (exit 2)", "[cli]") {
+  std::string model = WriteModel("singular_mass", R"(name: singular_mass
+independent: t
+domain: [0, 1]
+states: [x, v]
+controls: [u]
+dynamics:
+  implicit:
+    - der(x) - v
+    - x*der(v) - u
+cost: {lagrange: u^2}
+boundary: {initial: {x: 0, v: 0}, final: {x: 0, v: 0}}
+)");
+  Run r = Costate("solve " + model + " -o " + Out("singular") + " --quiet --force");
+  CHECK(r.code == 2);
+  CHECK(r.output.find("the mass matrix A is singular at node 0 (t = 0): rank 1 of 2; dependent rows 'dynamics 2 (line 9)' "
+                      "(states involved: v)") != std::string::npos);
+}
+
 TEST_CASE("gen writes deterministic sources; --help documents the exit codes", "[cli]") {
   fs::remove_all(Out("gen_a"));
   fs::remove_all(Out("gen_b"));
