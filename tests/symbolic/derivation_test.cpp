@@ -671,3 +671,22 @@ TEST_CASE("the comparison helper detects differences (symbolic and numeric)", "[
   CHECK(Same(o, GiNaC::pow(GiNaC::sin(x1), 2), 1 - GiNaC::pow(GiNaC::cos(x1), 2)));  // numeric path
   CHECK_FALSE(Same(o, GiNaC::sin(x1), GiNaC::cos(x1)));
 }
+
+TEST_CASE("the complete examples of docs/model-format.md parse and derive", "[symbolic]") {
+  const std::string doc = ReadFile(std::string(COSTATE_SOURCE_DIR) + "/docs/model-format.md");
+  TempDir dir;
+  int complete = 0;
+  for (size_t at = doc.find("```yaml\n"); at != std::string::npos; at = doc.find("```yaml\n", at)) {
+    const size_t begin = at + 8, end = doc.find("```", begin);
+    REQUIRE(end != std::string::npos);
+    const std::string block = doc.substr(begin, end - begin);
+    at = end + 3;
+    if (block.find("\nname: ") == std::string::npos && block.rfind("name: ", 0) != 0) continue;  // a fragment
+    ++complete;
+    const std::string path = dir.Write("doc" + std::to_string(complete) + ".yaml", block);
+    INFO("docs/model-format.md example " << complete << ":\n" << block);
+    CHECK_NOTHROW(Derived(path));
+    CHECK_NOTHROW(ReadSettings(path));
+  }
+  CHECK(complete >= 4);
+}
