@@ -6,6 +6,7 @@
 #include <string>
 
 #include "costate/discretisation.hpp"
+#include "costate/newton/continuation.hpp"
 #include "costate/newton/newton_solver.hpp"
 #include "costate/symbolic/generator.hpp"
 
@@ -157,4 +158,28 @@ TEST_CASE("Bryson-Denham by an exterior penalty: the violation and the cost bias
   }
   CHECK(previous_violation < 1e-3);
   CHECK(std::fabs(bias) < 2e-3);
+}
+
+TEST_CASE("periodic problem at b = 1e-3 by continuation from b = 1e-2: J* = -0.1855522139", "[example]") {
+  costate::Problem problem = LoadExample("periodic");
+  double objective[2];
+  int k = 0;
+  for (int intervals : {400, 800}) {
+    costate::Discretisation disc(problem, costate::Mesh::Uniform(intervals, 0.0, 1.0));
+    std::vector<double> z = disc.InitialGuess();
+    costate::NewtonSolver solver;
+    costate::ContinuationCallbacks callbacks;
+    callbacks.set_parameter = [&](const std::string& name, double value, std::string*) {
+      disc.SetConstant(name, value);
+      return true;
+    };
+    callbacks.solve_from = costate::NewtonSolveFrom(&solver, &disc);
+    costate::ContinuationPhase phase{"b", {{"b", 1e-2, 1e-3, costate::Blend::kGeometric}}};
+    costate::ContinuationSummary summary = costate::RunContinuation({}, {phase}, callbacks, &z);
+    REQUIRE(summary.Completed());
+    costate::ObjectiveValue obj;
+    REQUIRE(disc.Objective(z.data(), &obj).ok());
+    objective[k++] = obj.total;
+  }
+  CHECK(Extrapolate(objective[0], objective[1]) == Approx(-0.1855522139).epsilon(1e-6));
 }
