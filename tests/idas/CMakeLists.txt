@@ -13,7 +13,7 @@ target_compile_definitions(idas_test PRIVATE
   COSTATE_IDAS_FIXTURES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fixtures"
   COSTATE_TEST_CACHE_DIR="${CMAKE_CURRENT_BINARY_DIR}/plugin-cache"
   COSTATE_TEST_TMP="${idas_test_tmp}")
-catch_discover_tests(idas_test TEST_PREFIX "idas: " PROPERTIES LABELS "adapter;idas")
+catch_discover_tests(idas_test TEST_PREFIX "idas: " PROPERTIES LABELS adapter)  # select with ctest -L adapter -R "^idas"
 
 # `costate verify --shooting` end to end: runs the costate executable (built first).
 add_executable(idas_cli_test verify_command_test.cpp)
@@ -24,4 +24,4 @@ target_compile_definitions(idas_cli_test PRIVATE
   COSTATE_TEST_CACHE_DIR="${CMAKE_CURRENT_BINARY_DIR}/plugin-cache"
   COSTATE_TEST_TMP="${idas_test_tmp}"
   COSTATE_EXECUTABLE="$<TARGET_FILE:costate>")
-catch_discover_tests(idas_cli_test TEST_PREFIX "idas.cli: " PROPERTIES LABELS "adapter;idas;cli")
+catch_discover_tests(idas_cli_test TEST_PREFIX "idas.cli: " PROPERTIES LABELS adapter)

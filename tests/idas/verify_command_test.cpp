@@ -47,9 +47,8 @@ std::string Slurp(const fs::path& p) {
   return s.str();
 }
 
-// Solves once per output directory (the solve is the slow part).
+// Each test case solves into its own directory (ctest -j runs them in parallel).
 void SolveInto(const std::string& model, const std::string& dir, const std::string& extra = "") {
-  if (fs::exists(fs::path(Out(dir)) / "summary.json")) return;
   const Run r = Costate("solve " + Example(model) + " -o " + Out(dir) + " --quiet --force " + extra);
   INFO(r.output);
   REQUIRE(r.code == 0);
@@ -88,13 +87,13 @@ TEST_CASE("verify --shooting on a converged solve: table, verify_shooting.json, 
 }
 
 TEST_CASE("verify --shooting finds a tampered node of solution.csv: exit 1", "[adapter][idas][cli]") {
-  SolveInto("dadebo", "verify_dadebo", "--mesh 100");
+  SolveInto("dadebo", "verify_dadebo_t", "--mesh 100");
   const fs::path dir = Out("verify_tampered");
   fs::remove_all(dir);
   fs::create_directories(dir);
-  for (const char* f : {"summary.json", "solution_midpoints.csv"}) fs::copy_file(fs::path(Out("verify_dadebo")) / f, dir / f);
+  for (const char* f : {"summary.json", "solution_midpoints.csv"}) fs::copy_file(fs::path(Out("verify_dadebo_t")) / f, dir / f);
   // Add 1e-3 to lambda_x (column 3: t, x, lambda_x, u) on node 50 (line 52 with the header).
-  std::ifstream in(fs::path(Out("verify_dadebo")) / "solution.csv");
+  std::ifstream in(fs::path(Out("verify_dadebo_t")) / "solution.csv");
   std::ofstream out(dir / "solution.csv");
   std::string line;
   for (int k = 0; std::getline(in, line); ++k) {
@@ -118,20 +117,20 @@ TEST_CASE("verify --shooting finds a tampered node of solution.csv: exit 1", "[a
 }
 
 TEST_CASE("verify: bad input exits 2 with a clear message", "[adapter][idas][cli]") {
-  SolveInto("dadebo", "verify_dadebo", "--mesh 100");
+  SolveInto("dadebo", "verify_dadebo_b", "--mesh 100");
   Run r = Costate("verify --shooting " + Out("no_such_dir"));
   CHECK(r.code == 2);
   CHECK_THAT(r.output, Catch::Contains("summary.json does not exist"));
-  r = Costate("verify " + Out("verify_dadebo"));
+  r = Costate("verify " + Out("verify_dadebo_b"));
   CHECK(r.code == 2);
   CHECK_THAT(r.output, Catch::Contains("unexpected argument"));
-  r = Costate("verify --shooting " + Out("verify_dadebo") + " --windw 3");
+  r = Costate("verify --shooting " + Out("verify_dadebo_b") + " --windw 3");
   CHECK(r.code == 2);
   CHECK_THAT(r.output, Catch::Contains("did you mean '--window'?"));
-  r = Costate("verify --shooting " + Out("verify_dadebo") + " --window 0");
+  r = Costate("verify --shooting " + Out("verify_dadebo_b") + " --window 0");
   CHECK(r.code == 2);
   // Another model with the same state names runs (with a note on the hash) and fails on the defect.
-  r = Costate("verify --shooting " + Out("verify_dadebo") + " --model " + Example("lqr_scalar"));
+  r = Costate("verify --shooting " + Out("verify_dadebo_b") + " --model " + Example("lqr_scalar"));
   INFO(r.output);
   CHECK(r.code == 1);
   CHECK_THAT(r.output, Catch::Contains("differs from the solve's"));
@@ -139,7 +138,7 @@ TEST_CASE("verify: bad input exits 2 with a clear message", "[adapter][idas][cli
   const fs::path dir = Out("verify_bad_summary");
   fs::remove_all(dir);
   fs::create_directories(dir);
-  fs::copy_file(fs::path(Out("verify_dadebo")) / "solution.csv", dir / "solution.csv");
+  fs::copy_file(fs::path(Out("verify_dadebo_b")) / "solution.csv", dir / "solution.csv");
   std::ofstream(dir / "summary.json") << "{\"model\": {\"file\": ";
   r = Costate("verify --shooting " + dir.string());
   INFO(r.output);
