@@ -26,6 +26,7 @@ find_package(SuiteSparseKLU REQUIRED)   # cmake/FindSuiteSparseKLU.cmake: SuiteS
 find_package(Threads REQUIRED)
 
 add_subdirectory(plugin)
+add_subdirectory(roads)
 add_subdirectory(symbolic)
 add_subdirectory(adapters)
 add_subdirectory(cli)

@@ -1,6 +1,7 @@
 # The `costate` command: gen, build, solve, plot.
-add_executable(costate main.cpp solve_command.cpp other_commands.cpp verify_command.cpp)
+add_executable(costate main.cpp solve_command.cpp other_commands.cpp track_command.cpp verify_command.cpp)
 target_compile_definitions(costate PRIVATE COSTATE_VERSION="${PROJECT_VERSION}")
+target_link_libraries(costate PRIVATE costate::roads)  # costate track (track_command.cpp)
 target_link_libraries(costate PRIVATE costate::symbolic costate::plugin costate::newton costate::adapters)
 if(TARGET costate::idas)  # verify --shooting (adapters/idas, optional)
   target_link_libraries(costate PRIVATE costate::idas)

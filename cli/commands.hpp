@@ -10,6 +10,7 @@ int Gen(const std::vector<std::string>& args);
 int Build(const std::vector<std::string>& args);
 int Solve(const std::vector<std::string>& args);
 int Plot(const std::vector<std::string>& args);
+int Track(const std::vector<std::string>& args);   // track_command.cpp: show, export, info
 int Verify(const std::vector<std::string>& args);  // verify_command.cpp: --shooting OUTDIR
 
 // Exit codes (documented in `costate --help`).

@@ -18,6 +18,7 @@ usage:
   costate solve MODEL.yaml [options]     solve the optimal control problem
   costate solvers [NAME]                 list the solver backends and whether each is built in; the options of one
   costate plot OUTDIR                    draw PNG plots of OUTDIR/solution.csv
+  costate track show|export|info FILE    draw a track (PNG), write its kappa/wL/wR tables (costate track --help)
   costate verify --shooting OUTDIR       check a solve by IDAS shooting from its nodes (verify options)
   costate --help | --version
 
@@ -86,6 +87,7 @@ int main(int argc, char** argv) {
     if (command == "solve") return costate::cli::Solve(args);
     if (command == "solvers") return costate::cli::Solvers(args);
     if (command == "plot") return costate::cli::Plot(args);
+    if (command == "track") return costate::cli::Track(args);
     if (command == "verify") return costate::cli::Verify(args);
   } catch (const std::exception& e) {
     std::cerr << "costate " << command << ": " << e.what() << "\n";
