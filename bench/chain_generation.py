@@ -3,7 +3,8 @@
 
 For each N the script writes the model file (4N states), generates the C++ of the plugin and times
 it, then compiles the generated directory with its own Makefile (make -jJOBS, -O2) and times that.
-It prints a table (N, states, generation s, compile s, generated kB) and the growth exponents p
+It prints a table (N, states, generation wall and CPU s, compile wall and CPU s, generated kB) and
+the growth exponents p
 of a least-squares fit time ~ states^p over N >= 5 (smaller chains are dominated by fixed costs).
 
 Targets (architecture.md): 100 states generated in <= 10 s and compiled in <= 60 s.
@@ -19,6 +20,7 @@ import argparse
 import glob
 import math
 import os
+import resource
 import shutil
 import subprocess
 import sys
@@ -55,29 +57,38 @@ def parse_counts(text):
     return sorted(counts)
 
 
+def children_cpu():
+    r = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return r.ru_utime + r.ru_stime
+
+
 def generate(driver, kind, model, out_dir):
+    cpu0 = children_cpu()
     start = time.perf_counter()
     if kind == "driver":
         r = subprocess.run([driver, model, out_dir], capture_output=True, text=True)
     else:
         r = subprocess.run([driver, "gen", model, "-o", out_dir], capture_output=True, text=True)
     wall = time.perf_counter() - start
+    cpu = children_cpu() - cpu0
     if r.returncode != 0:
         sys.exit(f"generation of {model} failed:\n{r.stdout}{r.stderr}")
     if kind == "driver":
         derive, emit = (float(v) for v in r.stdout.split()[:2])
-        return derive + emit, wall
-    return wall, wall
+        return derive + emit, wall, cpu
+    return wall, wall, cpu
 
 
 def compile_dir(out_dir, jobs, opt):
+    cpu0 = children_cpu()
     start = time.perf_counter()
     r = subprocess.run(["make", "-C", out_dir, f"-j{jobs}", f"OPT={opt}", "TARGET=chain.so", "-s"],
                        capture_output=True, text=True)
     seconds = time.perf_counter() - start
+    cpu = children_cpu() - cpu0
     if r.returncode != 0:
         sys.exit(f"compilation in {out_dir} failed:\n{r.stdout[-3000:]}{r.stderr[-3000:]}")
-    return seconds
+    return seconds, cpu
 
 
 def fit_exponent(xs, ts):
@@ -106,7 +117,8 @@ def main():
     print(f"generator: {driver} ({'in-process derive + emit time' if kind == 'driver' else 'wall time of costate gen'})")
     print(f"compiler: make -j{args.jobs} OPT={args.opt}; work directory {work}")
     print()
-    header = f"{'N':>3} {'states':>6} {'generation s':>13} {'gen wall s':>10} {'compile s':>10} {'files':>5} {'source kB':>9}"
+    header = (f"{'N':>3} {'states':>6} {'generation s':>13} {'gen cpu s':>9} {'compile s':>10} {'compile cpu s':>13}"
+              f" {'files':>5} {'source kB':>9}")
     print(header)
     print("-" * len(header))
     rows = []
@@ -117,21 +129,27 @@ def main():
                 f.write(chain_model(n))
             out_dir = os.path.join(work, f"chain{n}")
             shutil.rmtree(out_dir, ignore_errors=True)
-            gen_s, wall_s = generate(driver, kind, model, out_dir)
+            gen_s, wall_s, gen_cpu = generate(driver, kind, model, out_dir)
             sources = [p for p in os.listdir(out_dir) if p.endswith(".cpp")]
             kb = sum(os.path.getsize(os.path.join(out_dir, p)) for p in os.listdir(out_dir)) / 1024
-            comp_s = compile_dir(out_dir, args.jobs, args.opt)
-            rows.append((n, 4 * n, gen_s, wall_s, comp_s))
-            print(f"{n:>3} {4 * n:>6} {gen_s:>13.3f} {wall_s:>10.3f} {comp_s:>10.2f} {len(sources):>5} {kb:>9.0f}",
-                  flush=True)
+            comp_s, comp_cpu = compile_dir(out_dir, args.jobs, args.opt)
+            rows.append((n, 4 * n, gen_s, wall_s, comp_s, gen_cpu, comp_cpu))
+            print(f"{n:>3} {4 * n:>6} {gen_s:>13.3f} {gen_cpu:>9.3f} {comp_s:>10.2f} {comp_cpu:>13.2f}"
+                  f" {len(sources):>5} {kb:>9.0f}", flush=True)
     finally:
         if not args.keep:
             shutil.rmtree(work, ignore_errors=True)
     big = [r for r in rows if r[0] >= 5] or rows
     p_gen = fit_exponent([r[1] for r in big], [r[2] for r in big])
     p_comp = fit_exponent([r[1] for r in big], [r[4] for r in big])
+    p_gen_cpu = fit_exponent([r[1] for r in big], [r[5] for r in big])
+    p_comp_cpu = fit_exponent([r[1] for r in big], [r[6] for r in big])
+    load = os.getloadavg()[0]
     print()
-    print(f"growth exponents (time ~ states^p, fit over N >= 5): generation p = {p_gen:.2f}, compilation p = {p_comp:.2f}")
+    print(f"growth exponents (time ~ states^p, fit over N >= 5): generation p = {p_gen:.2f} (cpu {p_gen_cpu:.2f}), "
+          f"compilation p = {p_comp:.2f} (cpu {p_comp_cpu:.2f})")
+    print(f"load average at the end: {load:.1f} on {os.cpu_count()} cores (wall times grow with other work; "
+          f"cpu times are user + sys of the child processes)")
     last = max(rows, key=lambda r: r[1])
     if last[1] >= 100:
         ok_gen = "met" if last[2] <= 10 else "MISSED"
