@@ -110,6 +110,26 @@ TEST_CASE("shooting defect of the smooth examples: below 1e-6 on the fine mesh, 
   }
 }
 
+TEST_CASE("state-dependent mass matrix (double pendulum, Lagrange's equations) with a barrier-bounded torque: ratio 4",
+          "[adapter][idas]") {
+  // A(x) carries the pendulum's mass matrix, so T = W^T - W and d(M v)/dy are not zero here.
+  const costate::Problem problem = LoadExample("double_pendulum");
+  const Solved coarse = Solve(problem, 300), fine = Solve(problem, 600);
+  REQUIRE(coarse.converged);
+  REQUIRE(fine.converged);
+  const costate::ShootingReport rc = Verify(problem, coarse, 4), rf = Verify(problem, fine, 8);
+  Show("double_pendulum N = 300", rc);
+  Show("double_pendulum N = 600", rf);
+  INFO(rc.message << "\n" << rf.message);
+  REQUIRE(rc.ok);
+  REQUIRE(rf.ok);
+  CHECK(rf.max_defect < 2e-4);
+  const double ratio = rc.max_defect / rf.max_defect;
+  INFO("ratio " << ratio);
+  CHECK(ratio > 3.5);
+  CHECK(ratio < 4.5);
+}
+
 TEST_CASE("at a fixed number of intervals per window the defect falls like h^3 (window length shrinks with h)",
           "[adapter][idas]") {
   const costate::Problem problem = LoadExample("dadebo");
