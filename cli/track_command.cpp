@@ -68,7 +68,7 @@ double ScaleBar(double extent) {
 
 void WriteRoadCsv(const fs::path& file, const std::vector<RoadPoint>& points) {
   std::ofstream out(file);
-  out << "s,x,y,psi,kappa,wL,wR,x_left,y_left,x_right,y_right\n" << std::setprecision(12);
+  out << "s,x,y,psi,kappa,wL,wR,x_left,y_left,x_right,y_right\n" << std::setprecision(17);
   for (const RoadPoint& p : points)
     out << p.s << ',' << p.x << ',' << p.y << ',' << p.psi << ',' << p.kappa << ',' << p.width_left << ','
         << p.width_right << ',' << p.LeftX() << ',' << p.LeftY() << ',' << p.RightX() << ',' << p.RightY() << '\n';
@@ -173,7 +173,7 @@ int Export(const TrackArgs& a, const Road& road) {
     const DataTable& t = tables.at(n);
     const fs::path file = dir / (n + ".csv");
     std::ofstream out(file);
-    out << "s," << n << "\n" << std::setprecision(12);
+    out << "s," << n << "\n" << std::setprecision(17);  // round trip: the last s is the model's domain end
     for (int i = 0; i < t.size(); ++i) out << t.Z()[i] << ',' << t.Values()[i] << '\n';
     if (!out) throw InputError("cannot write " + file.string());
     written += (written.empty() ? "" : ", ") + file.string();
@@ -189,6 +189,7 @@ int Export(const TrackArgs& a, const Road& road) {
   if (info.fit)
     std::cout << ", fit position error RMS " << std::fixed << std::setprecision(3) << info.fit->rms_error << " m, max "
               << info.fit->max_error << " m";
+  std::cout << "\nmodel domain: [0, " << Format(road.Length(), 17) << "]";
   std::cout << "\nwrote " << written << ", " << (dir / "road.csv").string() << "\n";
   std::cout << "use: costate solve MODEL.yaml --data " << options.kappa_name << "=" << (dir / "kappa.csv").string()
             << " --data " << options.width_left_name << "=" << (dir / (options.width_left_name + ".csv")).string()

@@ -59,7 +59,7 @@ TEST_CASE("costate track export writes tables that DataTable::FromCsv reads back
   const costate::DataTable kappa = costate::DataTable::FromCsv(dir + "/kappa.csv", options);
   const costate::DataTable wl = costate::DataTable::FromCsv(dir + "/wL.csv");
   const costate::DataTable wr = costate::DataTable::FromCsv(dir + "/wR.csv");
-  CHECK(kappa.End() == Approx(road.Length()).epsilon(1e-11));
+  CHECK(kappa.End() == road.Length());  // 17 digits: the model domain can be the printed length exactly
   for (double s = 0; s < road.Length(); s += 3.7) {
     CHECK(kappa.Value(s) == Approx(road.Kappa(s)).margin(1e-10));
     CHECK(wl.Value(s) == Approx(road.WidthLeft(s)).margin(1e-10));
@@ -68,7 +68,8 @@ TEST_CASE("costate track export writes tables that DataTable::FromCsv reads back
   CHECK(std::filesystem::exists(dir + "/road.csv"));
   std::ifstream log(Temp("export.log"));
   const std::string text((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
-  CHECK_THAT(text, Catch::Contains("length 3") && Catch::Contains("closure gap") && Catch::Contains("points"));
+  CHECK_THAT(text, Catch::Contains("length 3") && Catch::Contains("closure gap") && Catch::Contains("points") &&
+                       Catch::Contains("model domain: [0, "));
   // A second export refuses to overwrite without --force.
   CHECK(std::system(command.c_str()) != 0);
   CHECK(std::system((std::string("'") + COSTATE_CLI + "' track export embedded:costate_ring -o '" + dir + "' --force > /dev/null").c_str()) == 0);

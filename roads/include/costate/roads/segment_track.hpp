@@ -1,6 +1,6 @@
-// Roads from a list of segments in YAML (docs/tracks.md has the whole format): straights, circular
-// arcs and clothoids (curvature linear in s, for curvature-continuous G2 roads), with half-widths,
-// optionally closed into a circuit whose closure is solved at load time.
+// Roads from a list of segments in YAML (examples/tracks/README.md has the whole format):
+// straights, circular arcs and clothoids (curvature linear in s, for curvature-continuous G2
+// roads), with half-widths, optionally closed into a circuit whose closure is solved at load time.
 //
 //   name: u_curve
 //   width: {left: 1.85, right: 1.85}          # half-widths (m), from here on
