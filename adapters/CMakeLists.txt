@@ -4,3 +4,4 @@ add_subdirectory(registry)  # SolverBackend, OptionTable, the registry by name (
 add_subdirectory(kinsol)    # COSTATE_WITH_KINSOL, a stub without SUNDIALS
 add_subdirectory(ceres)     # COSTATE_WITH_CERES, a stub without Ceres
 add_subdirectory(idas)     # optional: COSTATE_WITH_IDAS, skipped without SUNDIALS
+add_subdirectory(ipopt)    # COSTATE_WITH_IPOPT: direct transcription; a stub solve without Ipopt

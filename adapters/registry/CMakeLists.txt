@@ -14,7 +14,7 @@ add_library(costate_adapters
   src/registry.cpp
   src/newton_backend.cpp)
 add_library(costate::adapters ALIAS costate_adapters)
-target_link_libraries(costate_adapters PUBLIC costate::backend costate::newton costate_kinsol costate_ceres)
+target_link_libraries(costate_adapters PUBLIC costate::backend costate::newton costate_kinsol costate_ceres costate_ipopt)
 
 foreach(target costate_backend costate_adapters)
   if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")

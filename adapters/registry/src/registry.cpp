@@ -3,6 +3,7 @@
 #include <mutex>
 
 #include "costate/adapters/ceres_backend.hpp"
+#include "costate/adapters/ipopt_backend.hpp"
 #include "costate/adapters/kinsol_backend.hpp"
 #include "costate/adapters/newton_backend.hpp"
 
@@ -26,6 +27,7 @@ std::vector<Entry>& Registry() {
       {"newton", [] { return std::unique_ptr<SolverBackend>(new NewtonBackend()); }},
       {"kinsol", [] { return std::unique_ptr<SolverBackend>(new KinsolBackend()); }},
       {"ceres", [] { return std::unique_ptr<SolverBackend>(new CeresBackend()); }},
+      {"ipopt", [] { return std::unique_ptr<SolverBackend>(new IpoptBackend()); }},
   };
   return entries;
 }
