@@ -54,7 +54,7 @@ std::string Out(const std::string& name) { return (fs::path(COSTATE_TEST_TMP_DIR
 
 }  // namespace
 
-TEST_CASE("solve: converged run writes solution, midpoints, summary and log; exit 0", "[cli]") {
+TEST_CASE("solve: converged run writes solution, midpoints, summary and log (exit 0)", "[cli]") {
   fs::remove_all(Out("dadebo"));
   Run r = Costate("solve " + Example("dadebo") + " -o " + Out("dadebo") + " --quiet");
   INFO(r.output);
@@ -72,6 +72,16 @@ TEST_CASE("solve: converged run writes solution, midpoints, summary and log; exi
     CHECK(again.code == 2);
     CHECK(again.output.find("already holds results; choose another -o OUTDIR or pass --force to overwrite") != std::string::npos);
     CHECK(Costate("solve " + Example("dadebo") + " -o " + Out("dadebo") + " --quiet --force").code == 0);
+  }
+  SECTION("plot draws PNG files of the states, costates and controls") {
+    Run plot = Costate("plot " + Out("dadebo"));
+    INFO(plot.output);
+    REQUIRE(plot.code == 0);
+    for (const char* f : {"states.png", "costates.png", "controls.png"}) {
+      std::string png = Slurp(fs::path(Out("dadebo")) / f);
+      CHECK(png.size() > 1000);
+      CHECK(png.substr(1, 3) == "PNG");
+    }
   }
   SECTION("a warm start from the solution on another mesh converges in one or two iterations") {
     fs::remove_all(Out("dadebo_warm"));
@@ -169,7 +179,7 @@ boundary: {initial: {x: 0, v: 0}, final: {x: 0, v: 0}}
                       "(states involved: v)") != std::string::npos);
 }
 
-TEST_CASE("gen writes deterministic sources; --help documents the exit codes", "[cli]") {
+TEST_CASE("gen writes deterministic sources and --help documents the exit codes", "[cli]") {
   fs::remove_all(Out("gen_a"));
   fs::remove_all(Out("gen_b"));
   REQUIRE(Costate("gen " + Example("pendulum_theta") + " -o " + Out("gen_a")).code == 0);

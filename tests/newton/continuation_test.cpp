@@ -92,7 +92,7 @@ class CubicHomotopy : public costate::NonlinearSystem {
 
 }  // namespace
 
-TEST_CASE("blends hit their end values exactly; geometric blends move by equal ratios", "[newton]") {
+TEST_CASE("blends hit their end values exactly and geometric blends move by equal ratios", "[newton]") {
   ContinuationParameter linear{"w", 2.0, 4.0, Blend::kLinear};
   CHECK(linear.ValueAt(0.0) == 2.0);
   CHECK(linear.ValueAt(0.25) == 2.5);
