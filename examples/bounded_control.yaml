@@ -10,6 +10,8 @@
 #
 # u enters b linearly and the cost only through the cosine-log barrier, so g = P'(u) - lambda_v and
 # u = (2/pi) atan(lambda_v / (c pi / 2)) exactly (method.md section 5): COSTATE_CONTROLS_CLOSED_FORM.
+# costate solve (300 intervals, after the continuation to epsilon = 1e-5): J = -2.2499069,
+# x(3) = 2.2499928.
 name: bounded_control
 independent: t
 domain: [0, 3]

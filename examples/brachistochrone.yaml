@@ -19,6 +19,7 @@
 # lambda_v = 1/g + p_x (1 - cos(w t))/w + p_y sin(w t)/w, lambda_T = -t/T.
 # No regularising control cost is needed with this guess. Guesses are written in the original
 # time t on [0, 1.3] (the guess of T).
+# costate solve (200 intervals): T = 1.2931411, v(T) = 6.26418.
 name: brachistochrone
 independent: t
 domain: [0, {free: T, guess: 1.3}]

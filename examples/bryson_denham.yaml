@@ -12,6 +12,7 @@
 # and the cost is slightly below 4; the continuation raises epsilon from 1e-3 to 10 (geometric),
 # which makes the violation and the cost defect shrink. The control is eliminated in closed form
 # (u = lambda_v).
+# costate solve (400 intervals, after the continuation to epsilon = 10): J = 4.00056.
 name: bryson_denham
 independent: t
 domain: [0, 1]

@@ -7,6 +7,7 @@
 # name of Dadebo (iterative dynamic programming tests). Euler-Lagrange: x'' = x, so the optimal
 # state is x = cosh(t - 1/2) / cosh(1/2), u = x', and J = [x x']_0^1. Known optimum:
 # J* = 2 tanh(1/2) = 0.924234314520.
+# costate solve (100 intervals): J = 0.9242409.
 name: dadebo
 independent: t
 domain: [0, 1]

@@ -12,6 +12,7 @@
 # barrier, so it is eliminated in closed form, F = atan(...) (method.md section 5), and always stays
 # strictly inside (-1, 1). The final time is free: T is the last state on the rescaled domain [0, 1].
 # The continuation lowers the barrier epsilon towards the bang-bang limit.
+# costate solve (200 intervals, after the continuation to epsilon = 1e-5): T = 2.828434, J = 2.828512.
 name: min_time_double_integrator
 independent: t
 domain: [0, {free: T, guess: 2.8}]

@@ -7,6 +7,7 @@
 # controllability Gramian W over [0, 20] and d = -exp(20 A) x(0). Known optimum:
 # J* = 0.0598424760 (Gramian computed with scipy, Simpson rule on 40001 points).
 # The control is eliminated in closed form: u = lambda_v.
+# costate solve (400 intervals): J = 0.0598804.
 name: oscillator
 independent: t
 domain: [0, 20]

@@ -16,6 +16,7 @@
 # then up, theta(3) = 2.31518903, J = 4.78351876. Zero torque at rest is also a stationary point
 # (J = 10), so the guess must not be the hanging pendulum; the mirror image (theta -> -theta) is
 # an equivalent optimum.
+# costate solve (400 intervals): J = 4.785288, theta(3) = 2.315031.
 name: pendulum_theta
 independent: t
 domain: [0, 3]

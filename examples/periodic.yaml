@@ -13,6 +13,7 @@
 # with x1(0) = x1(1) = 0 and only x2 is cyclic (tests/symbolic/derivation_test.cpp derives both
 # forms). The guess must not be the trivial x = 0 (a stationary point): a sine of one period.
 # The control is eliminated in closed form, u = lambda_x2 / b.
+# costate solve (200 intervals): J = -0.0607259.
 name: periodic
 independent: t
 domain: [0, 1]

@@ -10,6 +10,7 @@
 # Source: Euler-Lagrange x'' = x (a textbook exercise). Known optima:
 #   fixed (fix_x0 = 1): x = cosh t + B sinh t, B = (2 - cosh 1)/sinh 1, J* = 1.58075195727;
 #   free  (fix_x0 = 0): lambda(0) = 0, x = 2 cosh t / cosh 1,             J* = 2 tanh 1 = 1.52318831191.
+# costate solve (100 intervals): J = 1.5807555 fixed; with --set fix_x0=0: J = 1.5231953, x(0) = 1.29610.
 name: switchable
 independent: t
 domain: [0, 1]
