@@ -20,6 +20,7 @@ usage:
   costate plot OUTDIR                    draw PNG plots of OUTDIR/solution.csv
   costate track show|export|info FILE    draw a track (PNG), write its kappa/wL/wR tables (costate track --help)
   costate verify --shooting OUTDIR       check a solve by IDAS shooting from its nodes (verify options)
+  costate verify --direct OUTDIR         check a solve against Ipopt's direct transcription on its mesh
   costate --help | --version
 
 solve options:
@@ -28,7 +29,8 @@ solve options:
   --data NAME=FILE         table of a data function (CSV z,value); repeatable
   --interpolation KIND     linear (default) or spline, for --data tables
   --guess FILE             start from an earlier solution.csv (any mesh)
-  --solver NAME            the backend: newton (default), kinsol, ceres (see costate solvers)
+  --guess direct           start from Ipopt's direct transcription on every 4th node (states, multipliers)
+  --solver NAME            the backend: newton (default), kinsol, ceres, ipopt (see costate solvers)
   --solver-option NAME=VALUE
                            an option of the backend, e.g. globalisation=none for kinsol; repeatable
                            (costate solvers NAME lists them; an unknown name is an error)
@@ -51,6 +53,16 @@ verify options (costate verify --shooting OUTDIR; reads OUTDIR/summary.json and 
   --model FILE             the model file, when summary.json's path does not resolve from here
   --data NAME=FILE         table of a data function, as for solve; --interpolation, --cache, --quiet too
   writes OUTDIR/verify_shooting.json; exit 0 passed, 1 defect above T or a window failed, 2 bad input
+
+verify --direct options (the same midpoint rule, controls as NLP variables, Ipopt with MUMPS):
+  --start solution|guess   Ipopt from the solve's states and controls (default) or the model's guess
+  --tol T                  Ipopt tol (default 1e-10); --max-iterations K (default 3000)
+  --hessian exact|limited-memory    --linear-solver mumps (the only one this Ipopt has)
+  --threshold T            pass when |J_direct - J_indirect| / |J_indirect| <= T (default 1e-6)
+  --costate-threshold C    and the costates from the multipliers are within C of the solve's,
+                           relative to each costate's largest value (default 1e-3)
+  --model, --data, --interpolation, --cache, --quiet as for --shooting
+  writes OUTDIR/verify_direct.json and OUTDIR/direct_solution.csv; exit 0 passed, 1 failed, 2 bad input
 
 files written by solve:
   OUTDIR/solution.csv            independent variable, states, costates lambda_<state>, controls (at nodes)

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "commands.hpp"
+#include "direct_command.hpp"
 #include "costate/adapters/registry.hpp"
 #include "costate/discretisation.hpp"
 #include "costate/errors.hpp"
@@ -271,11 +272,17 @@ int Solve(const std::vector<std::string>& raw_args) {
     }
 
     Mesh mesh = Mesh::Build(ToMeshSpec(settings.mesh, args.mesh), problem.MeshBegin(), problem.MeshEnd());
+    const Discretisation::DataTables direct_data = args.guess == "direct" ? data : Discretisation::DataTables();
     disc = std::make_unique<Discretisation>(problem, mesh, std::move(data));
     for (const auto& [name, value] : args.set) disc->SetConstant(name, value);
 
     if (args.guess.empty()) {
       z = disc->InitialGuess();
+    } else if (args.guess == "direct") {  // Ipopt on a coarser mesh (direct_command.cpp)
+      std::vector<std::string> notes;
+      z = DirectGuessUnknowns(*disc, direct_data, &notes);
+      if (!args.quiet)
+        for (const auto& note : notes) std::cout << "guess: " << note << "\n";
     } else {
       if (!fs::exists(args.guess)) throw InputError("guess file " + args.guess + " does not exist");
       std::vector<std::string> notes;

@@ -4,6 +4,7 @@
 // nodes over windows of intervals, prints the defect per window, writes OUTDIR/verify_shooting.json.
 // Exit codes: 0 the max scaled defect is below the threshold, 1 it is not (or a window failed),
 // 2 bad input (missing files, unreadable summary, unknown names, a build without IDAS).
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <cstdlib>
@@ -18,6 +19,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "direct_command.hpp"
 #include "costate/data_table.hpp"
 #include "costate/did_you_mean.hpp"
 #include "costate/errors.hpp"
@@ -268,6 +270,8 @@ VerifyArgs ParseVerifyArgs(const std::vector<std::string>& args) {
 }  // namespace
 
 int Verify(const std::vector<std::string>& raw_args) {
+  // --direct OUTDIR: the Ipopt direct transcription on the solve's mesh (direct_command.cpp).
+  if (std::find(raw_args.begin(), raw_args.end(), "--direct") != raw_args.end()) return VerifyDirect(raw_args);
   VerifyArgs args;
   try {
     args = ParseVerifyArgs(raw_args);

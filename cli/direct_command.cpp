@@ -1,0 +1,456 @@
+// `costate verify --direct OUTDIR` and `--guess direct` (method.md section 7, adapters/ipopt).
+//
+// verify --direct reads OUTDIR/summary.json (model file, hash, constants, parameters) and
+// OUTDIR/solution.csv, solves the direct transcription on the same mesh with Ipopt (from the
+// solve's states and controls, or from the model's guess with --start guess), and compares: the
+// objective gap and the costates against the multipliers (for a constant mass matrix A the two
+// methods are the same discrete scheme, so both agree to the solvers' tolerances; with a
+// state-dependent A the costates differ by O(h^2), the objectives by O(h^4)). Writes
+// OUTDIR/verify_direct.json and OUTDIR/direct_solution.csv. Exit codes: 0 passed, 1 a difference
+// above its threshold or Ipopt did not converge, 2 bad input (missing files, unknown names, an
+// unavailable linear solver, a build without Ipopt).
+#include "direct_command.hpp"
+
+#include <cctype>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <sstream>
+
+#include "commands.hpp"
+#include "costate/data_table.hpp"
+#include "costate/did_you_mean.hpp"
+#include "costate/errors.hpp"
+#include "costate/ipopt/direct_transcription.hpp"
+#include "costate/problem.hpp"
+#include "costate/symbolic/generator.hpp"
+#include "json_writer.hpp"
+
+namespace costate::cli {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// The few fields of summary.json this command needs, read by a small JSON parser (the same
+// grammar as verify_command.cpp's reader; a shared cli/json_reader.hpp would serve both).
+struct JsonValue {
+  enum class Type { kNull, kBool, kNumber, kString, kArray, kObject } type = Type::kNull;
+  double number = 0.0;
+  bool boolean = false;
+  std::string string;
+  std::vector<JsonValue> array;
+  std::vector<std::pair<std::string, JsonValue>> object;
+  const JsonValue* Find(const std::string& key) const {
+    for (const auto& kv : object)
+      if (kv.first == key) return &kv.second;
+    return nullptr;
+  }
+};
+
+class JsonReader {
+ public:
+  JsonReader(std::string text, std::string origin) : s_(std::move(text)), origin_(std::move(origin)) {}
+  JsonValue Parse() {
+    JsonValue v = Value();
+    Space();
+    if (i_ != s_.size()) Fail("unexpected text after the JSON value");
+    return v;
+  }
+
+ private:
+  [[noreturn]] void Fail(const std::string& what) const {
+    int line = 1;
+    for (size_t k = 0; k < i_ && k < s_.size(); ++k) line += s_[k] == '\n';
+    throw InputError(origin_ + ":" + std::to_string(line) + ": invalid JSON: " + what);
+  }
+  void Space() {
+    while (i_ < s_.size() && std::isspace(static_cast<unsigned char>(s_[i_]))) ++i_;
+  }
+  bool Eat(char c) {
+    Space();
+    if (i_ < s_.size() && s_[i_] == c) return ++i_, true;
+    return false;
+  }
+  void Expect(char c) {
+    if (!Eat(c)) Fail(std::string("expected '") + c + "'");
+  }
+  std::string String() {
+    Expect('"');
+    std::string out;
+    while (i_ < s_.size() && s_[i_] != '"') {
+      char c = s_[i_++];
+      if (c == '\\' && i_ < s_.size()) {
+        const char e = s_[i_++];
+        if (e == 'n') c = '\n';
+        else if (e == 't') c = '\t';
+        else if (e == 'u' && i_ + 4 <= s_.size()) c = static_cast<char>(std::strtol(s_.substr(i_, 4).c_str(), nullptr, 16)), i_ += 4;
+        else c = e;
+      }
+      out += c;
+    }
+    Expect('"');
+    return out;
+  }
+  JsonValue Value() {
+    Space();
+    if (i_ >= s_.size()) Fail("unexpected end");
+    JsonValue v;
+    const char c = s_[i_];
+    if (c == '{') {
+      ++i_;
+      v.type = JsonValue::Type::kObject;
+      if (Eat('}')) return v;
+      do {
+        Space();
+        std::string key = String();
+        Expect(':');
+        v.object.emplace_back(std::move(key), Value());
+      } while (Eat(','));
+      Expect('}');
+    } else if (c == '[') {
+      ++i_;
+      v.type = JsonValue::Type::kArray;
+      if (Eat(']')) return v;
+      do v.array.push_back(Value());
+      while (Eat(','));
+      Expect(']');
+    } else if (c == '"') {
+      v.type = JsonValue::Type::kString;
+      v.string = String();
+    } else if (s_.compare(i_, 4, "true") == 0 || s_.compare(i_, 5, "false") == 0) {
+      v.type = JsonValue::Type::kBool;
+      v.boolean = s_[i_] == 't';
+      i_ += v.boolean ? 4 : 5;
+    } else if (s_.compare(i_, 4, "null") == 0) {
+      i_ += 4;
+    } else {
+      const char* begin = s_.c_str() + i_;
+      char* end = nullptr;
+      v.number = std::strtod(begin, &end);
+      if (end == begin) Fail(std::string("unexpected character '") + c + "'");
+      v.type = JsonValue::Type::kNumber;
+      i_ += static_cast<size_t>(end - begin);
+    }
+    return v;
+  }
+  std::string s_, origin_;
+  size_t i_ = 0;
+};
+
+struct DirectArgs {
+  std::string outdir;
+  std::string model;
+  std::string start = "solution";  // or "guess"
+  double tol = 1e-10;
+  int max_iterations = 3000;
+  std::string hessian = "exact";
+  std::string linear_solver = "mumps";
+  double threshold = 1e-6;           // relative objective gap
+  double costate_threshold = 1e-3;   // largest costate difference relative to the costate's size
+  std::vector<std::pair<std::string, std::string>> data;
+  std::string interpolation = "linear";
+  std::string cache;
+  bool quiet = false;
+};
+
+double Number(const std::string& text, const std::string& what) {
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (text.empty() || *end != '\0' || !std::isfinite(v)) throw InputError(what + ": '" + text + "' is not a number");
+  return v;
+}
+
+DirectArgs ParseArgs(const std::vector<std::string>& args) {
+  DirectArgs a;
+  const std::vector<std::string> known = {"--direct", "--start", "--tol", "--max-iterations", "--hessian", "--linear-solver",
+                                          "--threshold", "--costate-threshold", "--model", "--data", "--interpolation",
+                                          "--cache", "--quiet"};
+  for (size_t i = 0; i < args.size(); ++i) {
+    const std::string& arg = args[i];
+    auto value = [&]() -> const std::string& {
+      if (i + 1 >= args.size()) throw InputError("option " + arg + " needs a value");
+      return args[++i];
+    };
+    if (arg == "--direct") {
+      a.outdir = value();
+    } else if (arg == "--start") {
+      a.start = value();
+      if (a.start != "solution" && a.start != "guess") throw InputError("--start must be solution or guess, got '" + a.start + "'");
+    } else if (arg == "--tol") {
+      a.tol = Number(value(), "--tol");
+      if (!(a.tol > 0)) throw InputError("--tol must be positive");
+    } else if (arg == "--max-iterations") {
+      const double k = Number(value(), "--max-iterations");
+      if (k < 0 || k != std::floor(k) || k > 1e9) throw InputError("--max-iterations needs a non-negative integer");
+      a.max_iterations = static_cast<int>(k);
+    } else if (arg == "--hessian") {
+      a.hessian = value();
+      if (a.hessian != "exact" && a.hessian != "limited-memory")
+        throw InputError("--hessian must be exact or limited-memory, got '" + a.hessian + "'");
+    } else if (arg == "--linear-solver") {
+      a.linear_solver = value();
+    } else if (arg == "--threshold") {
+      a.threshold = Number(value(), "--threshold");
+      if (!(a.threshold > 0)) throw InputError("--threshold must be positive");
+    } else if (arg == "--costate-threshold") {
+      a.costate_threshold = Number(value(), "--costate-threshold");
+      if (!(a.costate_threshold > 0)) throw InputError("--costate-threshold must be positive");
+    } else if (arg == "--model") {
+      a.model = value();
+    } else if (arg == "--data") {
+      const std::string& text = value();
+      const auto eq = text.find('=');
+      if (eq == std::string::npos || eq == 0 || eq + 1 == text.size()) throw InputError("--data expects NAME=FILE, got '" + text + "'");
+      a.data.push_back({text.substr(0, eq), text.substr(eq + 1)});
+    } else if (arg == "--interpolation") {
+      a.interpolation = value();
+    } else if (arg == "--cache") {
+      a.cache = value();
+    } else if (arg == "--quiet") {
+      a.quiet = true;
+    } else if (!arg.empty() && arg[0] == '-') {
+      throw InputError("unknown option '" + arg + "' of verify --direct" + Suggestion(arg, known) + " (see costate --help)");
+    } else {
+      throw InputError("unexpected argument '" + arg + "': use costate verify --direct OUTDIR");
+    }
+  }
+  if (a.outdir.empty()) throw InputError("verify --direct needs OUTDIR");
+  return a;
+}
+
+}  // namespace
+
+int VerifyDirect(const std::vector<std::string>& raw_args) {
+  DirectArgs args;
+  try {
+    args = ParseArgs(raw_args);
+  } catch (const InputError& e) {
+    std::cerr << "costate verify: " << e.what() << "\n";
+    return kExitBadInput;
+  }
+  std::string why;
+  if (!IpoptAvailable(&why)) {
+    std::cerr << "costate verify --direct: " << why << " (the direct transcription needs Ipopt: coinor-libipopt-dev)\n";
+    return kExitBadInput;
+  }
+  DirectOptions options;
+  options.tolerance = args.tol;
+  options.max_iterations = args.max_iterations;
+  options.hessian = args.hessian == "exact" ? DirectHessian::kExact : DirectHessian::kLimitedMemory;
+  options.linear_solver = args.linear_solver;
+  if (!options.IsValid(&why)) {
+    std::cerr << "costate verify --direct: " << why << "\n";
+    return kExitBadInput;
+  }
+
+  const fs::path outdir(args.outdir);
+  const fs::path summary_path = outdir / "summary.json", solution_path = outdir / "solution.csv";
+  std::vector<std::string> notes;
+  std::string model_file, summary_hash;
+  symbolic::BuildResult build;
+  std::unique_ptr<Problem> problem;
+  std::unique_ptr<Discretisation> disc;
+  std::unique_ptr<DirectTranscription> nlp;
+  Solution solution;
+  std::vector<double> z, w_start;
+  try {
+    for (const fs::path& p : {summary_path, solution_path})
+      if (!fs::exists(p)) throw InputError(p.string() + " does not exist (run costate solve -o " + outdir.string() + " first)");
+    std::ifstream in(summary_path);
+    std::stringstream text;
+    text << in.rdbuf();
+    const JsonValue summary = JsonReader(text.str(), summary_path.string()).Parse();
+    if (summary.type != JsonValue::Type::kObject) throw InputError(summary_path.string() + ": not a JSON object");
+    const JsonValue* model = summary.Find("model");
+    if (model) {
+      if (const JsonValue* hash = model->Find("hash"); hash && hash->type == JsonValue::Type::kString) summary_hash = hash->string;
+    }
+    model_file = args.model;
+    if (model_file.empty()) {
+      const JsonValue* file = model ? model->Find("file") : nullptr;
+      if (!file || file->type != JsonValue::Type::kString)
+        throw InputError(summary_path.string() + ": no model.file (give the model with --model FILE)");
+      model_file = file->string;
+    }
+    if (!fs::exists(model_file))
+      throw InputError("model file " + model_file + " (from " + (args.model.empty() ? summary_path.string() : "--model") +
+                       ") does not exist; run from the directory of the solve or give --model FILE");
+    const symbolic::ModelSettings settings = symbolic::ReadSettings(model_file);
+    symbolic::BuildOptions build_options;
+    build_options.cache_dir = args.cache;
+    build = symbolic::BuildPlugin(model_file, build_options);
+    problem = std::make_unique<Problem>(Problem::Load(build.plugin_path, build.hash));
+    if (!summary_hash.empty() && summary_hash != build.hash)
+      notes.push_back("the model hash " + build.hash + " differs from the solve's " + summary_hash);
+    if (const JsonValue* status = summary.Find("status"); status && status->type == JsonValue::Type::kString && status->string != "converged")
+      notes.push_back("the solve did not converge (status '" + status->string + "'): its last iterate is compared");
+
+    std::vector<double> constants = problem->DefaultConstants();
+    if (const JsonValue* c = summary.Find("constants"); c && c->type == JsonValue::Type::kObject) {
+      for (const auto& [name, value] : c->object) {
+        const int k = problem->FindConstant(name);
+        if (k < 0)
+          throw InputError(summary_path.string() + ": unknown constant '" + name + "' of model '" + problem->Name() + "'" +
+                           Suggestion(name, problem->ConstantNames()));
+        if (value.type != JsonValue::Type::kNumber) throw InputError(summary_path.string() + ": constant '" + name + "' is not a number");
+        constants[k] = value.number;
+      }
+    } else {
+      notes.push_back("no constants in the summary: the model's defaults");
+    }
+
+    std::map<std::string, std::pair<std::string, std::string>> tables;
+    for (const auto& d : settings.data)
+      if (!d.file.empty())
+        tables[d.name] = {(fs::path(model_file).parent_path() / d.file).string(), d.interpolation.empty() ? "linear" : d.interpolation};
+    for (const auto& [name, f] : args.data) tables[name] = {f, args.interpolation};
+    Discretisation::DataTables data;
+    for (const auto& [name, spec] : tables) {
+      if (!fs::exists(spec.first)) throw InputError("data file " + spec.first + " for data function '" + name + "' does not exist");
+      DataTableOptions table_options;
+      table_options.interpolation = InterpolationFromString(spec.second);
+      data.emplace(name, DataTable::FromCsv(spec.first, table_options));
+    }
+
+    solution = Solution::ReadCsv(solution_path.string(), *problem, &notes);
+    if (const JsonValue* params = summary.Find("parameters"); params && params->type == JsonValue::Type::kObject) {
+      std::vector<double> rho(problem->NumParams(), std::nan(""));
+      int found = 0;
+      for (const auto& [name, value] : params->object)
+        for (int k = 0; k < problem->NumParams(); ++k)
+          if (problem->ParamNames()[k] == name && value.type == JsonValue::Type::kNumber) rho[k] = value.number, ++found;
+      if (found == problem->NumParams()) solution.rho = rho;
+    }
+    const Mesh mesh(solution.nodes);
+    disc = std::make_unique<Discretisation>(*problem, mesh, data);
+    disc->SetConstants(constants);
+    z = disc->UnknownsFrom(solution, &notes);
+    nlp = std::make_unique<DirectTranscription>(*problem, mesh, data, constants, options.control_bounds, options.bound_margin);
+    if (args.start == "solution") w_start = nlp->StartFromSolution(solution);
+  } catch (const symbolic::ModelError& e) {
+    std::cerr << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "costate verify: " << e.what() << "\n";
+    return kExitBadInput;
+  }
+
+  if (!args.quiet)
+    std::cout << "direct verification of " << solution_path.string() << " (model " << build.model_name << ", "
+              << solution.Intervals() << " intervals, Ipopt from the " << (args.start == "solution" ? "solve's states and controls" : "model's guess")
+              << ")\n";
+  const DirectResult direct = SolveDirect(*nlp, options, w_start);
+  DirectComparison comparison;
+  bool compared = false;
+  std::string compare_error;
+  if (!direct.z.empty()) {
+    try {
+      comparison = CompareWithIndirect(direct, *disc, z.data());
+      compared = true;
+    } catch (const std::exception& e) {
+      compare_error = e.what();
+    }
+  }
+  const bool converged = direct.Converged();
+  const bool objective_ok = compared && comparison.relative_objective_gap <= args.threshold;
+  const bool costates_ok = compared && comparison.max_scaled_costate_error <= args.costate_threshold;
+  const bool passed = converged && objective_ok && costates_ok;
+  std::string verdict;
+  {
+    char line[256];
+    if (!converged)
+      verdict = "Ipopt did not converge: " + direct.message;
+    else if (!compared)
+      verdict = "cannot compare: " + compare_error;
+    else {
+      std::snprintf(line, sizeof line, "%s: relative objective gap %.3e %s %.3g, costates %.3e %s %.3g", passed ? "passed" : "failed",
+                    comparison.relative_objective_gap, objective_ok ? "<=" : ">", args.threshold,
+                    comparison.max_scaled_costate_error, costates_ok ? "<=" : ">", args.costate_threshold);
+      verdict = line;
+    }
+  }
+  if (!args.quiet) {
+    for (const std::string& note : notes) std::cout << "note: " << note << "\n";
+    std::cout << direct.BriefReport() << "\n";
+    if (compared) std::cout << comparison.Report(*problem);
+    std::cout << verdict << "\n";
+  } else {
+    std::cout << verdict << "\n";
+  }
+
+  JsonWriter j;
+  j.BeginObject();
+  j.Field("status", passed ? "passed" : "failed");
+  j.Field("message", verdict);
+  j.BeginObject("model").Field("name", build.model_name).Field("file", model_file).Field("hash", build.hash)
+      .Field("summary_hash", summary_hash).EndObject();
+  j.Field("solution", solution_path.string());
+  j.Field("intervals", solution.Intervals());
+  j.BeginObject("options").Field("start", args.start).Field("tol", args.tol).Field("max_iterations", args.max_iterations)
+      .Field("hessian", args.hessian).Field("linear_solver", args.linear_solver).Field("threshold", args.threshold)
+      .Field("costate_threshold", args.costate_threshold).EndObject();
+  j.BeginObject("ipopt").Field("status", ToString(direct.status)).Field("ipopt_status", direct.ipopt_status)
+      .Field("ipopt_status_name", direct.ipopt_status_name).Field("message", direct.message)
+      .Field("iterations", direct.iterations).Field("constraint_violation", direct.constraint_violation)
+      .Field("dual_infeasibility", direct.dual_infeasibility).Field("seconds", direct.seconds).EndObject();
+  if (compared) {
+    j.BeginObject("objective").Field("direct", comparison.direct_objective).Field("indirect", comparison.indirect_objective)
+        .Field("gap", comparison.objective_gap).Field("relative_gap", comparison.relative_objective_gap).EndObject();
+    j.BeginObject("costates");
+    for (int i = 0; i < problem->NumStates(); ++i)
+      j.BeginObject(problem->CostateNames()[i]).Field("max_error", comparison.costate_error[i])
+          .Field("relative", comparison.scaled_costate_error[i]).EndObject();
+    j.EndObject();
+    j.Field("max_relative_costate_error", comparison.max_scaled_costate_error);
+    j.Field("multiplier_midpoint_identity", comparison.max_scaled_midpoint_error);
+    j.Field("max_state_error", comparison.max_state_error);
+    j.Field("max_control_error", comparison.max_control_error);
+  }
+  j.BeginArray("notes");
+  for (const std::string& note : notes) j.Value(note);
+  j.EndArray();
+  j.EndObject();
+  const fs::path json_path = outdir / "verify_direct.json";
+  std::ofstream out(json_path);
+  out << j.str();
+  if (!out) {
+    std::cerr << "costate verify: cannot write " << json_path.string() << "\n";
+    return kExitBadInput;
+  }
+  if (!direct.solution.nodes.empty()) {
+    try {
+      direct.solution.WriteCsv((outdir / "direct_solution.csv").string());
+    } catch (const std::exception& e) {
+      std::cerr << "costate verify: " << e.what() << "\n";
+      return kExitBadInput;
+    }
+  }
+  if (!args.quiet) std::cout << "written " << json_path.string() << " and " << (outdir / "direct_solution.csv").string() << "\n";
+  if (!passed) std::cerr << "costate verify --direct: " << verdict << "\n";
+  if (direct.status == SolveStatus::kInvalidInput) return kExitBadInput;
+  return passed ? kExitConverged : kExitNotConverged;
+}
+
+std::vector<double> DirectGuessUnknowns(Discretisation& disc, const Discretisation::DataTables& data,
+                                        std::vector<std::string>* notes) {
+  const int N = disc.NumIntervals();
+  const int factor = N >= 40 ? 4 : N >= 20 ? 2 : 1;
+  DirectOptions options;
+  options.tolerance = 1e-8;
+  DirectResult result;
+  const Mesh coarse = CoarsenMesh(disc.GetMesh(), factor);
+  Solution guess = DirectGuess(disc.GetProblem(), coarse, options, data, disc.Constants(), &result);
+  if (result.Converged()) {
+    if (notes) notes->push_back("direct guess on " + std::to_string(coarse.Intervals()) + " intervals: " + result.BriefReport());
+    return disc.UnknownsFrom(guess, notes);
+  }
+  if (notes) notes->push_back("direct guess failed (" + result.BriefReport() + "): starting from the model's guess");
+  return disc.InitialGuess();
+}
+
+}  // namespace costate::cli
