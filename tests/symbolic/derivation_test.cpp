@@ -690,3 +690,22 @@ TEST_CASE("the complete examples of docs/model-format.md parse and derive", "[sy
   }
   CHECK(complete >= 4);
 }
+
+// Generator issue: model_file.cpp exports min/max of every bound as hard control bounds
+// (Ocp::u_lower/u_upper -> eval_u_bounds), also for the quadratic family, which is a soft penalty
+// whose minimiser may lie outside [min, max]; an inner Newton kept inside them cannot reach it.
+TEST_CASE("a quadratic (soft) bound is not exported as a hard bound of the inner Newton", "[symbolic][!mayfail]") {
+  TempDir dir;
+  Ocp o = Derived(dir.Write("m.yaml", R"(name: soft
+domain: [0, 1]
+states: [x]
+controls: [u]
+dynamics: {ode: {x: sin(u)}}
+controls_bounds: {u: {min: -1, max: 1, penalty: quadratic}}
+cost: {lagrange: x^2}
+boundary: {initial: {x: 1}}
+)"));
+  CHECK(o.control_mode == ControlMode::kNewton);
+  CHECK(o.u_lower[0].is_equal(-o.infinity));
+  CHECK(o.u_upper[0].is_equal(o.infinity));
+}
