@@ -43,4 +43,5 @@ endif()
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   target_compile_options(costate_ipopt PRIVATE -Wall -Wextra)
 endif()
+set_property(GLOBAL PROPERTY COSTATE_IPOPT_REAL ${costate_ipopt_real})  # for tests/ipopt
 message(STATUS "costate: ipopt direct transcription ${costate_ipopt_real}")

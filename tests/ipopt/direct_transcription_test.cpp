@@ -77,7 +77,7 @@ std::vector<double> FdJacobianDense(F f, std::vector<double> w, int rows, double
 
 }  // namespace
 
-TEST_CASE("Ipopt status names and our statuses, linear solver names", "[adapter]") {
+TEST_CASE("Ipopt status names and our statuses and linear solver names", "[adapter]") {
   CHECK(std::string(costate::IpoptStatusName(0)) == "Solve_Succeeded");
   CHECK(std::string(costate::IpoptStatusName(-1)) == "Maximum_Iterations_Exceeded");
   CHECK(std::string(costate::IpoptStatusName(12345)) == "Unknown_Ipopt_Status");
@@ -101,7 +101,7 @@ TEST_CASE("Ipopt status names and our statuses, linear solver names", "[adapter]
   CHECK_FALSE(o.IsValid(&why));
 }
 
-TEST_CASE("constraint Jacobian, objective gradient and exact Hessian against finite differences", "[adapter]") {
+TEST_CASE("constraint Jacobian and objective gradient and exact Hessian against finite differences", "[adapter]") {
   // pendulum_natural: state-dependent A(x) (W and S_xx non-zero), nonlinear boundary maps
   // (r_f sin(theta_f)), a nonlinear final cost, a barrier; brachistochrone: free final time and a
   // control entering b nonlinearly; pendulum_theta: sin(theta), final cost cos(theta).
@@ -188,7 +188,7 @@ TEST_CASE("constraint Jacobian, objective gradient and exact Hessian against fin
 
 #ifdef COSTATE_HAVE_IPOPT
 
-TEST_CASE("Dadebo: the multipliers are +h lambda, lambda = 2u at the midpoints exactly", "[adapter]") {
+TEST_CASE("Dadebo: the multipliers are +h lambda with lambda = 2u at the midpoints exactly", "[adapter]") {
   costate::Problem problem = LoadExample("dadebo");
   costate::DirectTranscription nlp(problem, UniformMesh(problem, 40));
   costate::DirectResult r = costate::SolveDirect(nlp, {});
@@ -259,7 +259,7 @@ void PrintRow(const char* name, const GapRow& r, double ratio) {
 
 }  // namespace
 
-TEST_CASE("constant A: direct and indirect are the same scheme, multipliers are the averaged costates", "[adapter]") {
+TEST_CASE("constant A: direct and indirect are the same scheme and the multipliers are the averaged costates", "[adapter]") {
   // The midpoint rule is symplectic: the NLP's KKT system is the indirect scheme with
   // mu_k / h_k = (lambda_k + lambda_{k+1}) / 2, so on one mesh the objectives agree to the solvers'
   // tolerances (far inside the O(h^2) discretisation error) and the costates are recovered
@@ -290,7 +290,7 @@ TEST_CASE("constant A: direct and indirect are the same scheme, multipliers are 
   }
 }
 
-TEST_CASE("state-dependent A: costates and states differ by O(h^2), the objectives by O(h^4), direct below", "[adapter]") {
+TEST_CASE("state-dependent A: costates and states differ by O(h^2) and the objectives by O(h^4) with direct below", "[adapter]") {
   // The double pendulum in minimal coordinates: A(x) has m2 l1 l2 cos(th1 - th2), so the direct
   // scheme (A(xbar) weighted by the midpoint multiplier) is not the indirect one. The state
   // equations are the same: the indirect (x, u) is feasible for the NLP, O(h^2) from its optimum,
@@ -314,7 +314,7 @@ TEST_CASE("state-dependent A: costates and states differ by O(h^2), the objectiv
   CHECK(coarse.interpolated / fine.interpolated == Approx(4.0).margin(0.6));
 }
 
-TEST_CASE("Ipopt failures: an iteration limit of 1 keeps Ipopt's name; ma97 is rejected before Ipopt runs", "[adapter]") {
+TEST_CASE("Ipopt failures: an iteration limit of 1 keeps Ipopt's name and ma97 is rejected before Ipopt runs", "[adapter]") {
   costate::Problem problem = LoadExample("pendulum_theta");
   costate::DirectOptions options;
   options.max_iterations = 1;
@@ -346,7 +346,7 @@ TEST_CASE("an ipopt.opt in the working directory is not read", "[adapter]") {
   CHECK(r.iterations > 1);
 }
 
-TEST_CASE("a non-finite evaluation is a failed callback, not a crash", "[adapter]") {
+TEST_CASE("a non-finite evaluation is a failed callback and not a crash", "[adapter]") {
   costate::Problem problem = LoadExample("dadebo");
   costate::DirectTranscription nlp(problem, UniformMesh(problem, 10));
   std::vector<double> w;
