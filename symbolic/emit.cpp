@@ -291,30 +291,14 @@ GeneratedSources Emitter::Emit() {
   const Ocp& o = ocp_;
   std::ostringstream table;  // member assignments of the model table
   std::ostringstream arrays;
-  auto pattern = [&](const std::string& member, const GiNaC::matrix& m, const std::string& role,
-                     const std::string& comment) {
+  // Emits the evaluator of a sparse block and its pattern arrays; returns the evaluator's name.
+  auto sparse_block = [&](const std::string& member, const GiNaC::matrix& m, const std::string& comment,
+                          bool boundary) {
     Sparse s = ToSparse(m);
-    std::string fn = Role(role, comment, s.values, false);
+    std::string fn = Role(member, comment, s.values, boundary);
     auto list = [](const std::vector<int>& v) {
       std::string t;
       for (size_t i = 0; i < v.size(); ++i) t += (i ? (i % 20 ? ", " : ",\n    ") : "") + std::to_string(v[i]);
-      return t;
-    };
-    if (!s.row.empty()) {
-      arrays << "static const int32_t " << member << "_row[] = {" << list(s.row) << "};\n";
-      arrays << "static const int32_t " << member << "_col[] = {" << list(s.col) << "};\n";
-    }
-    table << "  m." << member << " = costate_pattern{" << s.rows << ", " << s.cols << ", "
-          << s.row.size() << ", " << (s.row.empty() ? "nullptr" : member + "_row") << ", "
-          << (s.row.empty() ? "nullptr" : member + "_col") << "};\n";
-    return fn;
-  };
-  auto boundary_pattern = [&](const std::string& member, const GiNaC::matrix& m, const std::string& comment) {
-    Sparse s = ToSparse(m);
-    std::string fn = Role(member, comment, s.values, true);
-    auto list = [](const std::vector<int>& v) {
-      std::string t;
-      for (size_t i = 0; i < v.size(); ++i) t += (i ? ", " : "") + std::to_string(v[i]);
       return t;
     };
     if (!s.row.empty()) {
@@ -326,13 +310,12 @@ GeneratedSources Emitter::Emit() {
           << "};\n";
     return fn;
   };
-
   {
-    const std::string fn = pattern("M", o.M, "M", "M(y) = [[T, -A^T], [A, 0]], T = W^T - W (method.md section 2)");
+    const std::string fn = sparse_block("M", o.M, "M(y) = [[T, -A^T], [A, 0]], T = W^T - W (method.md section 2)", false);
     table << "  m.eval_M = " << fn << ";\n";
   }
   {
-    const std::string fn = pattern("dMv_dy", o.dMv_dy, "dMv_dy", "d(M(y) v)/dy for the midpoint Jacobian blocks (method.md section 3)");
+    const std::string fn = sparse_block("dMv_dy", o.dMv_dy, "d(M(y) v)/dy for the midpoint Jacobian blocks (method.md section 3)", false);
     table << "  m.eval_dMv_dy = " << fn << ";\n";
   }
   {
@@ -340,15 +323,15 @@ GeneratedSources Emitter::Emit() {
     table << "  m.eval_n = " << fn << ";\n";
   }
   {
-    const std::string fn = pattern("dn_dy", o.dn_dy, "dn_dy", "dn/dy");
+    const std::string fn = sparse_block("dn_dy", o.dn_dy, "dn/dy", false);
     table << "  m.eval_dn_dy = " << fn << ";\n";
   }
   {
-    const std::string fn = pattern("dn_du", o.dn_du, "dn_du", "dn/du");
+    const std::string fn = sparse_block("dn_du", o.dn_du, "dn/du", false);
     table << "  m.eval_dn_du = " << fn << ";\n";
   }
   {
-    const std::string fn = pattern("A", o.A, "A", "A(x), the mass matrix of the dynamics A x' + b = 0");
+    const std::string fn = sparse_block("A", o.A, "A(x), the mass matrix of the dynamics A x' + b = 0", false);
     table << "  m.eval_A = " << fn << ";\n";
   }
   if (o.m() > 0) {
@@ -357,11 +340,11 @@ GeneratedSources Emitter::Emit() {
     table << "  m.eval_g = " << fn << ";\n";
   }
     {
-    const std::string fn = pattern("dg_dy", o.dg_dy, "dg_dy", "dg/dy");
+    const std::string fn = sparse_block("dg_dy", o.dg_dy, "dg/dy", false);
     table << "  m.eval_dg_dy = " << fn << ";\n";
   }
     {
-    const std::string fn = pattern("dg_du", o.dg_du, "dg_du", "dg/du");
+    const std::string fn = sparse_block("dg_du", o.dg_du, "dg/du", false);
     table << "  m.eval_dg_du = " << fn << ";\n";
   }
   } else {
@@ -369,11 +352,11 @@ GeneratedSources Emitter::Emit() {
     table << "  m.dg_du = costate_pattern{0, 0, 0, nullptr, nullptr};\n";
   }
   {
-    const std::string fn = pattern("W", o.W, "W", "W = d(A^T lambda)/dx, with lambda the NLP multipliers (abi.h)");
+    const std::string fn = sparse_block("W", o.W, "W = d(A^T lambda)/dx, with lambda the NLP multipliers (abi.h)", false);
     table << "  m.eval_W = " << fn << ";\n";
   }
   {
-    const std::string fn = pattern("S_xx", o.S_xx, "S_xx", "d2(lambda^T A(x) v)/dx2 for exact NLP Hessians (abi.h)");
+    const std::string fn = sparse_block("S_xx", o.S_xx, "d2(lambda^T A(x) v)/dx2 for exact NLP Hessians (abi.h)", false);
     table << "  m.eval_S_xx = " << fn << ";\n";
   }
   if (o.m() > 0) {
@@ -407,15 +390,15 @@ GeneratedSources Emitter::Emit() {
     table << "  m.eval_bc = " << fn << ";\n";
   }
   {
-    const std::string fn = boundary_pattern("bc_y0", o.bc_y0, "d bc / d y_0");
+    const std::string fn = sparse_block("bc_y0", o.bc_y0, "d bc / d y_0", true);
     table << "  m.eval_bc_y0 = " << fn << ";\n";
   }
   {
-    const std::string fn = boundary_pattern("bc_yN", o.bc_yN, "d bc / d y_N");
+    const std::string fn = sparse_block("bc_yN", o.bc_yN, "d bc / d y_N", true);
     table << "  m.eval_bc_yN = " << fn << ";\n";
   }
   {
-    const std::string fn = boundary_pattern("bc_rho", o.bc_rho, "d bc / d rho");
+    const std::string fn = sparse_block("bc_rho", o.bc_rho, "d bc / d rho", true);
     table << "  m.eval_bc_rho = " << fn << ";\n";
   }
   {
