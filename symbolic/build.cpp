@@ -1,5 +1,6 @@
 // Generating and compiling a model into a plugin, cached by content hash (issue: a user never runs
 // the compiler by hand; a changed model file is rebuilt, an unchanged one is not).
+#include <sys/personality.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -122,6 +123,13 @@ BuildResult BuildPlugin(const std::string& model_path, const BuildOptions& optio
   fs::remove_all(src, ec);
   result.plugin_path = (dir / library).string();
   return result;
+}
+
+void ReexecForReproducibleGeneration(char** argv) {
+  const int current = personality(0xffffffff);
+  if (current == -1 || (current & ADDR_NO_RANDOMIZE)) return;
+  if (personality(static_cast<unsigned long>(current) | ADDR_NO_RANDOMIZE) == -1) return;
+  execv("/proc/self/exe", argv);  // only returns on failure: carry on, output stays correct
 }
 
 }  // namespace costate::symbolic

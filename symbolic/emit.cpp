@@ -462,7 +462,9 @@ GeneratedSources Emitter::Emit() {
   WriteFile("costate_abi.h", kAbiHeaderText);
 
   std::ostringstream make;
-  make << "# " << Header().substr(3, Header().find('\n') - 3) << "\n# Builds the model plugin: make TARGET=lib.so\n"
+  std::string make_header = Header();
+  for (size_t pos = 0; (pos = make_header.find("// ", pos)) != std::string::npos;) make_header.replace(pos, 3, "# ");
+  make << make_header << "# Builds the model plugin: make TARGET=lib.so\n"
        << "CXX ?= c++\nOPT ?= -O2\nTARGET ?= model.so\n"
        << "CXXFLAGS = -std=c++17 $(OPT) -fPIC -fvisibility=hidden -fno-math-errno\nSOURCES =";
   std::vector<std::string> sorted = sources_;

@@ -84,8 +84,13 @@ class Reader {
       throw ModelError(file_, e.mark.line + 1, e.mark.column + 1, "YAML syntax error: " + e.msg);
     }
     if (!root_.IsMap()) Fail(root_, "a model file must be a YAML mapping of sections (name:, states:, ...)");
+    std::map<std::string, int> seen;  // yaml-cpp keeps duplicate keys: a second section would be ignored
     for (auto it = root_.begin(); it != root_.end(); ++it) {
       std::string key = it->first.as<std::string>();
+      auto first = seen.find(key);
+      if (first != seen.end())
+        Fail(it->first, "duplicate section '" + key + "' (first on line " + std::to_string(first->second) + ")");
+      seen[key] = it->first.Mark().line + 1;
       bool known = std::find(std::begin(kTopLevelKeys), std::end(kTopLevelKeys), key) !=
                    std::end(kTopLevelKeys);
       if (!known)
@@ -128,7 +133,8 @@ class Reader {
       Fail(n, "'" + name + "': names starting with 'lambda_' are reserved for costates");
     auto it = declared_.find(name);
     if (it != declared_.end())
-      Fail(n, "duplicate name '" + name + "': already declared as a " + it->second.first +
+      Fail(n, "duplicate name '" + name + "': already declared as " +
+                  (std::string("aeiou").find(it->second.first[0]) != std::string::npos ? "an " : "a ") + it->second.first +
                   " on line " + std::to_string(it->second.second));
     declared_[name] = {kind, n.Mark().line + 1};
   }
@@ -164,6 +170,7 @@ class Expander {
   }
 
   GiNaC::realsymbol z_original;  // the independent variable as written
+  bool data_allowed = true;      // false while parsing boundary values
 
  private:
   ex Walk(const ex& e) {
@@ -172,6 +179,9 @@ class Expander {
       if (name == "der") return TotalDerivative(Walk(e.op(0)));
       auto data = data_index_.find(name);
       if (data != data_index_.end()) {
+        if (!data_allowed)
+          reader_.Fail(*node_, "data function '" + name + "' cannot be used in " + *what_ +
+                                   " (boundary values see constants and boundary parameters only)");
         ex arg = Walk(e.op(0));
         if (!arg.is_equal(z_original))
           reader_.Fail(*node_, "data function '" + name + "' must be called with the independent variable, as " +
@@ -543,12 +553,25 @@ Ocp ParseModel(const std::string& path) {
     if (!node.IsScalar()) reader.Fail(node, what + " must be an expression");
     std::string text = node.Scalar();
     if (text.find_first_not_of(" \t\n") == std::string::npos) reader.Fail(node, what + " is empty");
+    for (const char* f : {"max", "min"}) {  // GiNaC's parser gives a misleading message for these
+      for (size_t pos = text.find(f); pos != std::string::npos; pos = text.find(f, pos + 1)) {
+        bool starts = pos == 0 || !(std::isalnum(static_cast<unsigned char>(text[pos - 1])) || text[pos - 1] == '_');
+        size_t after = text.find_first_not_of(" \t", pos + 3);
+        if (starts && after != std::string::npos && text[after] == '(')
+          reader.Fail(node, std::string("'") + f + "' is not differentiable; use the regularised r" + f + "(a, b, h) in " + what);
+      }
+    }
+    expander.data_allowed = syms.count(ocp.independent) > 0;
     ex e;
     try {
       GiNaC::parser p(syms, true, functions);
       e = p(text);
     } catch (const GiNaC::parse_error& err) {
-      reader.Fail(node, "cannot parse " + what + ": " + CleanGinacMessage(err.what()));
+      const std::string msg = err.what();
+      for (const char* f : {"max", "min"})
+        if (msg.find(std::string("no function \"") + f + "\"") != std::string::npos)
+          reader.Fail(node, std::string("'") + f + "' is not differentiable; use the regularised r" + f + "(a, b, h) in " + what);
+      reader.Fail(node, "cannot parse " + what + ": " + CleanGinacMessage(msg));
     } catch (const std::invalid_argument& err) {
       std::string msg = err.what();
       auto q1 = msg.find('"'), q2 = msg.rfind('"');
@@ -562,7 +585,11 @@ Ocp ParseModel(const std::string& path) {
     } catch (const std::exception& err) {
       reader.Fail(node, "cannot parse " + what + ": " + CleanGinacMessage(err.what()));
     }
-    return expander.Expand(e, node, what);
+    ex expanded = expander.Expand(e, node, what);
+    for (auto it = expanded.preorder_begin(); it != expanded.preorder_end(); ++it)
+      if (GiNaC::is_a<numeric>(*it) && !GiNaC::ex_to<numeric>(*it).is_real())
+        reader.Fail(node, what + " is complex (sqrt or log of a negative number?)");
+    return expanded;
   };
   auto parse = [&](const YAML::Node& node, const std::string& what) { return parse_with(table, node, what); };
   auto depends_on_any = [](const ex& e, const std::vector<GiNaC::realsymbol>& syms) -> int {
@@ -604,6 +631,8 @@ Ocp ParseModel(const std::string& path) {
     std::vector<YAML::Node> nodes(n_user);
     for (auto it = ode.begin(); it != ode.end(); ++it) {
       std::string name = it->first.as<std::string>();
+      if (ocp.free_final && name == free_name)
+        reader.Fail(it->first, "'" + name + "' is the free final value: its equation " + name + "' = 0 is implied; remove it from 'ode'");
       auto pos = std::find(ocp.state_names.begin(), ocp.state_names.begin() + n_user, name);
       if (pos == ocp.state_names.begin() + n_user)
         reader.Fail(it->first, "'" + name + "' in 'ode' is not a state" +
@@ -719,6 +748,8 @@ Ocp ParseModel(const std::string& path) {
       }
       ControlPenalty p;
       p.control = static_cast<int>(pos - ocp.control_names.begin());
+      for (const auto& q : control_penalties)
+        if (q.control == p.control) reader.Fail(it->first, "control '" + name + "' has two bounds");
       p.family = spec["penalty"] ? reader.Scalar(spec["penalty"], "penalty") : "cos_log";
       if (p.family != "cos_log" && p.family != "quadratic")
         reader.Fail(spec["penalty"], "unknown penalty family '" + p.family + "' for a control bound" +
@@ -727,9 +758,13 @@ Ocp ParseModel(const std::string& path) {
       p.b = parse(spec["max"], "the upper bound of '" + name + "'");
       if (depends_on_any(p.a, ocp.u) >= 0 || depends_on_any(p.b, ocp.u) >= 0)
         reader.Fail(spec, "the bounds of '" + name + "' cannot depend on a control");
-      if (GiNaC::is_a<numeric>(p.a) && GiNaC::is_a<numeric>(p.b) &&
-          !(GiNaC::ex_to<numeric>(p.a) < GiNaC::ex_to<numeric>(p.b)))
-        reader.Fail(spec, "the bound of '" + name + "' has min >= max");
+      {  // with the constants at their defaults (bounds that depend on states are not checked)
+        exmap defaults;
+        for (size_t k = 0; k < ocp.c.size(); ++k) defaults[ocp.c[k]] = ocp.constant_defaults[k];
+        ex a = GiNaC::evalf(p.a.subs(defaults)), b = GiNaC::evalf(p.b.subs(defaults));
+        if (GiNaC::is_a<numeric>(a) && GiNaC::is_a<numeric>(b) && !(GiNaC::ex_to<numeric>(a) < GiNaC::ex_to<numeric>(b)))
+          reader.Fail(spec, "the bound of '" + name + "' has min >= max");
+      }
       double eps = spec["epsilon"] ? reader.Number(spec["epsilon"], "epsilon") : 1e-3;
       double tol = spec["tolerance"] ? reader.Number(spec["tolerance"], "tolerance") : 1e-2;
       if (!(eps > 0)) reader.Fail(spec["epsilon"], "epsilon must be positive");
@@ -738,8 +773,6 @@ Ocp ParseModel(const std::string& path) {
       p.tol = add_constant(it->first, name + "_tolerance", tol, COSTATE_CONSTANT_PENALTY);
       ex P = p.family == "cos_log" ? CosLogBarrier(ocp.u[p.control], p.a, p.b, p.eps, p.tol)
                                    : QuadraticPenalty(ocp.u[p.control], p.a, p.b, p.eps, p.tol);
-      for (const auto& q : control_penalties)
-        if (q.control == p.control) reader.Fail(it->first, "control '" + name + "' has two bounds");
       penalty += P;
       p.P = P;
       control_penalties.push_back(p);
@@ -982,6 +1015,7 @@ Ocp ParseModel(const std::string& path) {
   ocp.u_lower.assign(ocp.m(), -ocp.infinity);
   ocp.u_upper.assign(ocp.m(), ocp.infinity);
   for (const auto& p : control_penalties) {
+    if (p.family != "cos_log") continue;  // only a barrier is a hard bound; a quadratic penalty allows excursions
     ocp.u_lower[p.control] = p.a.subs(z_map);
     ocp.u_upper[p.control] = p.b.subs(z_map);
   }
@@ -996,6 +1030,22 @@ Ocp ParseModel(const std::string& path) {
     bound.derivative = p.P.diff(ocp.u[p.control]).subs(z_map);
     bound.scale = scale;
     ocp.control_bounds.push_back(bound);
+  }
+
+  // Continuation blends must name constants (settings.cpp reads the values; a typo would blend nothing).
+  if (YAML::Node cont = root["continuation"]; cont && cont.IsSequence()) {
+    int index = 0;
+    for (const auto& phase : cont) {
+      ++index;
+      if (!phase.IsMap() || !phase["blend"] || !phase["blend"].IsMap()) continue;
+      const std::string phase_name = phase["name"] ? phase["name"].as<std::string>() : "phase " + std::to_string(index);
+      for (auto it = phase["blend"].begin(); it != phase["blend"].end(); ++it) {
+        std::string name = it->first.as<std::string>();
+        if (std::find(ocp.constant_names.begin(), ocp.constant_names.end(), name) == ocp.constant_names.end())
+          reader.Fail(it->first, "unknown constant '" + name + "' in the blend of continuation phase '" + phase_name + "'" +
+                                     DidYouMean(name, ocp.constant_names));
+      }
+    }
   }
 
   ocp.boundary_names.clear();

@@ -694,7 +694,7 @@ TEST_CASE("the complete examples of docs/model-format.md parse and derive", "[sy
 // Generator issue: model_file.cpp exports min/max of every bound as hard control bounds
 // (Ocp::u_lower/u_upper -> eval_u_bounds), also for the quadratic family, which is a soft penalty
 // whose minimiser may lie outside [min, max]; an inner Newton kept inside them cannot reach it.
-TEST_CASE("a quadratic (soft) bound is not exported as a hard bound of the inner Newton", "[symbolic][!mayfail]") {
+TEST_CASE("a quadratic (soft) bound is not exported as a hard bound of the inner Newton", "[symbolic]") {
   TempDir dir;
   Ocp o = Derived(dir.Write("m.yaml", R"(name: soft
 domain: [0, 1]

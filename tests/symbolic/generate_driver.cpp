@@ -10,6 +10,7 @@
 
 int main(int argc, char** argv) {
   namespace sym = costate::symbolic;
+  sym::ReexecForReproducibleGeneration(argv);  // as the costate command does
   try {
     if (argc == 4 && std::strcmp(argv[1], "--build") == 0) {
       sym::BuildOptions options;

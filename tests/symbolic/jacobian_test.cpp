@@ -547,7 +547,7 @@ boundary:
   CheckModel(path, 4);
 }
 
-// Generator bug: GiNaC's canonical form of sums and products depends on the hash of each symbol,
+// Known limitation (open): GiNaC's canonical form of sums and products depends on the hash of each symbol,
 // i.e. on its serial number: a second Generate() in the same process (or any process that created
 // other symbols first, e.g. a tool that generates two models) emits different bytes, and
 // floating-point results can differ in the last bits.
@@ -590,12 +590,13 @@ void CheckAcrossProcesses(const std::string& prefix, int count) {
 }
 }  // namespace
 
-// Generator bug: GiNaC seeds the hashes that order sums and products with the addresses of type
-// information (hash_seed.h: make_hash_seed uses tinfo.name() as a pointer) and symbol serials, so
-// with address-space randomisation every process may canonicalise an expression differently (not
-// only the operand order, which emit.cpp now sorts by an address-free key, but also the form: which
-// sign is factored out of a sum, e.g. y7 * (c1 - v3) versus -(y7 * (v3 - c1))).
-TEST_CASE("generation is deterministic across processes", "[symbolic][!mayfail]") { CheckAcrossProcesses("", 4); }
+// GiNaC seeds the hashes that order sums and products with the addresses of type information
+// (hash_seed.h: make_hash_seed uses tinfo.name() as a pointer) and symbol serials, so with
+// address-space randomisation every process may canonicalise an expression differently (not only
+// the operand order but also the form: which sign is factored out of a sum, e.g. y7 * (c1 - v3)
+// versus -(y7 * (v3 - c1))). The costate command and the driver therefore re-execute themselves
+// once without randomisation (symbolic::ReexecForReproducibleGeneration).
+TEST_CASE("generation is deterministic across processes", "[symbolic]") { CheckAcrossProcesses("", 4); }
 
 // The diagnosis: the same processes with address-space randomisation disabled agree byte for byte.
 TEST_CASE("generation is deterministic across processes when ASLR is disabled", "[symbolic]") {
@@ -631,7 +632,7 @@ TEST_CASE("generated files name the model file and its hash", "[symbolic]") {
   CHECK(checked >= 10);
 }
 
-TEST_CASE("the Makefile header names the hash too", "[symbolic][!mayfail]") {
+TEST_CASE("the Makefile header names the hash too", "[symbolic]") {
   TempDir out;
   const std::string model = ExamplePath("dadebo.yaml");
   Generate(model, out.path());

@@ -2,9 +2,7 @@
 //
 // Each case writes a small model to a temporary file, parses and derives it (ParseModel +
 // DeriveConditions, or ReadSettings for the solve settings) and compares what() of the ModelError
-// with the full expected text, the file name, line and column included. Cases tagged [!mayfail]
-// describe messages that are missing or misleading today (see the report in docs/model-format.md
-// "Known limitations").
+// with the full expected text, the file name, line and column included.
 #include <catch2/catch.hpp>
 
 #include "test_support.hpp"
@@ -266,61 +264,61 @@ TEST_CASE("error: solve settings (mesh, continuation)", "[symbolic]") {
                        "9:16: error: a geometric blend needs positive values");
 }
 
-// ---- messages that are missing or misleading today (generator bugs, see the report) ----
+// ---- messages that were missing or misleading (found by these tests, fixed in symbolic/) ----
 
-TEST_CASE("missing error: a continuation blend of an unknown constant", "[symbolic][!mayfail]") {
+TEST_CASE("error: a continuation blend of an unknown constant", "[symbolic]") {
   // Neither ParseModel nor ReadSettings checks blend names against the constants: a typo in a
   // constant name silently blends nothing.
   const std::string text = kHead + kOde + kCost + "controls_bounds: {u: {min: -1, max: 1}}\n" +
                            "continuation:\n  - {name: a, blend: {u_epsilom: [1, 2]}}\n";
-  CHECK_MODEL_ERROR(text, "9:22: error: unknown constant 'u_epsilom' in the blend of continuation phase 'a' "
+  CHECK_MODEL_ERROR(text, "9:23: error: unknown constant 'u_epsilom' in the blend of continuation phase 'a' "
                           "(did you mean 'u_epsilon'?)");
 }
 
-TEST_CASE("missing error: a section given twice", "[symbolic][!mayfail]") {
+TEST_CASE("error: a section given twice", "[symbolic]") {
   // yaml-cpp keeps duplicate keys; the reader takes one of them silently.
   CHECK_MODEL_ERROR(kHead + kOde + kCost + "cost: {lagrange: u^4}\n",
                     "7:1: error: duplicate section 'cost' (first on line 6)");
 }
 
-TEST_CASE("missing error: min >= max for bounds written with constants", "[symbolic][!mayfail]") {
+TEST_CASE("error: min >= max for bounds written with constants", "[symbolic]") {
   // The check only runs when both bounds are numbers; with constants it can use their defaults.
   CHECK_MODEL_ERROR("name: m\ndomain: [0, 1]\nconstants: {umax: 1}\nstates: [x]\ncontrols: [u]\n" + kOde + kCost +
                         "controls_bounds: {u: {min: umax, max: -umax}}\n",
                     "8:22: error: the bound of 'u' has min >= max");
 }
 
-TEST_CASE("missing error: a complex number in the model is a ModelError with a position", "[symbolic][!mayfail]") {
+TEST_CASE("error: a complex number in the model is a ModelError with a position", "[symbolic]") {
   // Today it is accepted by ParseModel and only BuildPlugin fails, with a BuildError that names no line.
   CHECK_MODEL_ERROR(kHead + "dynamics: {ode: {x: u*sqrt(-1)}}\n" + kCost,
                     "5:21: error: the equation of 'x' is complex (sqrt or log of a negative number?)");
 }
 
-TEST_CASE("misleading error: min()/max() are reserved but not explained", "[symbolic][!mayfail]") {
+TEST_CASE("error: min()/max() are reserved but not explained", "[symbolic]") {
   CHECK_MODEL_ERROR(kHead + "dynamics: {ode: {x: max(u, 0)}}\n" + kCost,
                     "5:21: error: 'max' is not differentiable; use the regularised rmax(a, b, h) in the equation of 'x'");
 }
 
-TEST_CASE("misleading error: two bounds on one control", "[symbolic][!mayfail]") {
+TEST_CASE("error: two bounds on one control", "[symbolic]") {
   // Today: "duplicate name 'u_epsilon': already declared as a generated constant" (the generated
   // constant is declared before the two-bounds check runs).
   CHECK_MODEL_ERROR(kHead + kOde + kCost + "controls_bounds: {u: {min: -1, max: 1}, u: {min: -2, max: 2}}\n",
                     "7:41: error: control 'u' has two bounds");
 }
 
-TEST_CASE("misleading error: grammar of 'already declared as a independent variable'", "[symbolic][!mayfail]") {
+TEST_CASE("error: grammar of 'already declared as a independent variable'", "[symbolic]") {
   CHECK_MODEL_ERROR("name: m\ndomain: [0, 1]\nconstants: {t: 1}\nstates: [x]\ncontrols: [u]\n" + kOde + kCost,
                     "3:13: error: duplicate name 't': already declared as an independent variable on line 1");
 }
 
-TEST_CASE("misleading error: an equation for the free final value in 'ode'", "[symbolic][!mayfail]") {
+TEST_CASE("error: an equation for the free final value in 'ode'", "[symbolic]") {
   // Today: "'T' in 'ode' is not a state (did you mean 'x'?)", although T is listed as a state.
   CHECK_MODEL_ERROR("name: m\ndomain: [0, {free: T, guess: 1}]\nstates: [x]\ncontrols: [u]\ndynamics: {ode: {x: u, T: 0}}\n" +
                         kCost,
                     "5:24: error: 'T' is the free final value: its equation T' = 0 is implied; remove it from 'ode'");
 }
 
-TEST_CASE("misleading error: a data function in a boundary value", "[symbolic][!mayfail]") {
+TEST_CASE("error: a data function in a boundary value", "[symbolic]") {
   // Today: "must be called with the independent variable, as kappa(t)" -- but kappa(t) is then
   // an unknown symbol 't' there: boundary values cannot use data functions at all.
   CHECK_MODEL_ERROR("name: m\ndomain: [0, 1]\ndata: [kappa]\nstates: [x]\ncontrols: [u]\n" + kOde + kCost +

@@ -120,6 +120,13 @@ struct ModelSettings {
   std::vector<DataSetting> data;
 };
 
+// GiNaC's canonical forms depend on hash values seeded with memory addresses, so two processes
+// may print the same model differently (the same mathematics, other bytes). Called first thing in
+// main(), this re-executes the program once with address-space randomisation off (Linux
+// personality ADDR_NO_RANDOMIZE), which makes generation byte-for-byte reproducible across runs.
+// Returns normally when already reproducible or when re-execution is not possible.
+void ReexecForReproducibleGeneration(char** argv);
+
 // Reads only the settings (fast: no derivation). Throws ModelError.
 ModelSettings ReadSettings(const std::string& model_path);
 
