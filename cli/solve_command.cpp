@@ -10,6 +10,7 @@
 
 #include "commands.hpp"
 #include "direct_command.hpp"
+#include "costate/adapters/ipopt_backend.hpp"
 #include "costate/adapters/registry.hpp"
 #include "costate/discretisation.hpp"
 #include "costate/errors.hpp"
@@ -272,7 +273,10 @@ int Solve(const std::vector<std::string>& raw_args) {
     }
 
     Mesh mesh = Mesh::Build(ToMeshSpec(settings.mesh, args.mesh), problem.MeshBegin(), problem.MeshEnd());
-    const Discretisation::DataTables direct_data = args.guess == "direct" ? data : Discretisation::DataTables();
+    // The direct transcription (--guess direct, --solver ipopt) needs the tables the Discretisation keeps.
+    const bool direct = args.guess == "direct" || args.solver == "ipopt";
+    const Discretisation::DataTables direct_data = direct ? data : Discretisation::DataTables();
+    if (auto* ipopt = dynamic_cast<IpoptBackend*>(backend.get())) ipopt->SetDataTables(direct_data);
     disc = std::make_unique<Discretisation>(problem, mesh, std::move(data));
     for (const auto& [name, value] : args.set) disc->SetConstant(name, value);
 

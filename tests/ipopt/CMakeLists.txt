@@ -1,10 +1,8 @@
 # The Ipopt direct transcription (adapters/ipopt), tag [adapter], ctest label adapter (one label:
 # catch_discover_tests splits a list); ctest -R ipopt or the executables select these alone.
 add_executable(ipopt_test direct_transcription_test.cpp)
-target_link_libraries(ipopt_test PRIVATE costate::ipopt costate::symbolic costate::plugin costate::newton Catch2::Catch2WithMain)
-if(TARGET costate::adapters)
-  target_link_libraries(ipopt_test PRIVATE costate::adapters)
-endif()
+target_link_libraries(ipopt_test PRIVATE costate::ipopt costate::adapters costate::symbolic costate::plugin costate::newton
+                                         Catch2::Catch2WithMain)
 target_compile_definitions(ipopt_test PRIVATE COSTATE_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples"
   COSTATE_TEST_CACHE_DIR="${CMAKE_CURRENT_BINARY_DIR}/plugin-cache")
 catch_discover_tests(ipopt_test PROPERTIES LABELS adapter)

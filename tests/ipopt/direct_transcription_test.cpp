@@ -17,10 +17,8 @@
 #include "costate/newton/newton_solver.hpp"
 #include "costate/symbolic/generator.hpp"
 
-#ifdef COSTATE_HAVE_IPOPT
 #include "costate/adapters/ipopt_backend.hpp"
 #include "costate/adapters/registry.hpp"
-#endif
 
 namespace {
 
@@ -186,7 +184,26 @@ TEST_CASE("constraint Jacobian and objective gradient and exact Hessian against 
   }
 }
 
-#ifdef COSTATE_HAVE_IPOPT
+#ifndef COSTATE_HAVE_IPOPT
+
+TEST_CASE("without Ipopt the NLP evaluates and solving reports Unavailable", "[adapter]") {
+  std::string why;
+  CHECK_FALSE(costate::IpoptAvailable(&why));
+  CHECK_FALSE(why.empty());
+  costate::Problem problem = LoadExample("dadebo");
+  costate::DirectTranscription nlp(problem, UniformMesh(problem, 10));
+  costate::DirectResult r = costate::SolveDirect(nlp, {});
+  CHECK(r.status == costate::SolveStatus::kUnavailable);
+  CHECK(r.message.find("unavailable") != std::string::npos);
+  std::unique_ptr<costate::SolverBackend> backend = costate::MakeBackend("ipopt", &why);
+  REQUIRE(backend);
+  CHECK_FALSE(backend->Available(&why));
+  costate::Discretisation disc(problem, UniformMesh(problem, 10));
+  std::vector<double> z = disc.InitialGuess();
+  CHECK(backend->Solve(disc, &z).status == costate::SolveStatus::kUnavailable);
+}
+
+#else
 
 TEST_CASE("Dadebo: the multipliers are +h lambda with lambda = 2u at the midpoints exactly", "[adapter]") {
   costate::Problem problem = LoadExample("dadebo");
