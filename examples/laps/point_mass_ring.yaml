@@ -9,9 +9,9 @@ constants:
   mu: 1.0
   g: 9.81
   margin: 0.8
-  V_start: 40
-  jx_max: 100
-  jy_max: 100
+  V_start: 45
+  jx_max: 1000
+  jy_max: 1000
   w_time: 1
   w_track: 0
   V_ref: 20
@@ -31,8 +31,8 @@ dynamics:
 cost:
   lagrange: w_time/sdot + w_track*((n/margin)^2 + ((V - V_ref)/V_ref)^2)
 controls_bounds:
-  jx: {min: -1, max: 1, penalty: cos_log, epsilon: 1e-2, tolerance: 1e-2}
-  jy: {min: -1, max: 1, penalty: cos_log, epsilon: 1e-2, tolerance: 1e-2}
+  jx: {min: -1, max: 1, penalty: cos_log, epsilon: 1e-3, tolerance: 1e-2}
+  jy: {min: -1, max: 1, penalty: cos_log, epsilon: 1e-3, tolerance: 1e-2}
 constraints:
   friction: {expr: (ax/(mu*g))^2 + (ay/(mu*g))^2 - 1, penalty: exterior, epsilon: 1e-3, tolerance: 1e-2}
   engine: {expr: m*V*ax/P - 1, penalty: exterior, epsilon: 1e-3, tolerance: 1e-2}
@@ -44,6 +44,8 @@ guess:
 mesh: {intervals: 500}
 continuation:
   - name: leave the centre line
-    blend: {w_time: [0, 1], w_track: [1e-2, 1e-6], friction_tolerance: [0.1, 0.1], engine_tolerance: [0.1, 0.1], road_tolerance: [0.1, 0.1]}
+    blend: {w_time: [0, 1], w_track: [1e-2, 1e-6], friction_tolerance: [0.1, 0.1], engine_tolerance: [0.1, 0.1], road_tolerance: [0.1, 0.1], jx_epsilon: [1e-2, 1e-2], jy_epsilon: [1e-2, 1e-2]}
   - name: tighten the penalties
-    blend: {w_track: [1e-6, 0], friction_tolerance: [0.1, 1e-2], engine_tolerance: [0.1, 1e-2], road_tolerance: [0.1, 0.01]}
+    blend: {w_track: [1e-6, 0], friction_tolerance: [0.1, 1e-2], engine_tolerance: [0.1, 1e-2], road_tolerance: [0.1, 0.01], jx_epsilon: [1e-2, 1e-2], jy_epsilon: [1e-2, 1e-2]}
+  - name: sharpen the force rates
+    blend: {jx_epsilon: [1e-2, 1e-3], jy_epsilon: [1e-2, 1e-3]}
