@@ -1,0 +1,24 @@
+# The point-mass lap models of examples/laps/ end to end (label laps): costate_ring exported by
+# `costate track export`, solved from the naive start through the models' continuation, then
+#   laps_qss_open / laps_qss_cyclic   an independent quasi-steady lap along the optimal line (3000 intervals)
+#   laps_ordering                     more grip / power never slower, more mass / drag never faster (500)
+#   laps_sensitivity                  summary.json's dJ/dc for m, P, mu against central differences (500)
+# Python (numpy, scipy: scripts/install-deps) drives the CLI; /usr/bin/python3 is preferred because
+# a python3 earlier on PATH may lack numpy.
+find_program(COSTATE_LAPS_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(NOT COSTATE_LAPS_PYTHON)
+  find_program(COSTATE_LAPS_PYTHON NAMES python3)
+endif()
+set(laps_work ${CMAKE_CURRENT_BINARY_DIR}/work)
+set(laps_driver ${CMAKE_CURRENT_SOURCE_DIR}/lap_tests.py)
+set(laps_cli --costate $<TARGET_FILE:costate>)
+
+add_test(NAME laps_export COMMAND ${COSTATE_LAPS_PYTHON} ${laps_driver} export ${laps_work} ${laps_cli})
+set_tests_properties(laps_export PROPERTIES FIXTURES_SETUP laps_ring LABELS laps)
+
+add_test(NAME laps_qss_open COMMAND ${COSTATE_LAPS_PYTHON} ${laps_driver} qss ${laps_work} point_mass_ring --mesh 3000 ${laps_cli})
+add_test(NAME laps_qss_cyclic COMMAND ${COSTATE_LAPS_PYTHON} ${laps_driver} qss ${laps_work} point_mass_ring_cyclic --mesh 3000 ${laps_cli})
+add_test(NAME laps_ordering COMMAND ${COSTATE_LAPS_PYTHON} ${laps_driver} ordering ${laps_work} point_mass_ring --mesh 500 ${laps_cli})
+add_test(NAME laps_sensitivity COMMAND ${COSTATE_LAPS_PYTHON} ${laps_driver} sensitivity ${laps_work} point_mass_ring --mesh 500 ${laps_cli})
+set_tests_properties(laps_qss_open laps_qss_cyclic laps_ordering laps_sensitivity PROPERTIES
+  FIXTURES_REQUIRED laps_ring LABELS laps TIMEOUT 900)

@@ -1,0 +1,158 @@
+#!/usr/bin/python3
+"""End-to-end tests of the point-mass lap models (examples/laps/), run by ctest (tests/laps/CMakeLists.txt).
+
+  lap_tests.py export   WORK                      costate track export of costate_ring into WORK/ring
+  lap_tests.py qss      WORK MODEL [--mesh N]      solve from the naive start, then qss_check.py (1 %)
+  lap_tests.py ordering WORK MODEL [--mesh N]      more grip / more power never slower, heavier / more drag never faster
+  lap_tests.py sensitivity WORK MODEL [--mesh N]   summary.json's dJ/dc against central differences (1e-3)
+
+Options: --costate PATH (the CLI), --solver NAME (default kinsol: see examples/laps/README.md for
+why not the default newton). Every solve's output goes to WORK/<test>/<case>.
+"""
+import argparse
+import json
+import os
+import subprocess
+import sys
+import time
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(os.path.dirname(HERE))
+TRACK = os.path.join(ROOT, 'examples', 'tracks', 'costate_ring.yaml')
+
+
+def model_path(name):
+    return os.path.join(ROOT, 'examples', 'laps', name + '.yaml')
+
+
+def run(cmd):
+    t0 = time.time()
+    p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    return p.returncode, p.stdout, time.time() - t0
+
+
+class Lap:
+    def __init__(self, args):
+        self.args = args
+        self.ring = os.path.join(args.work, 'ring')
+
+    def data(self):
+        return ['--data', 'kappa=%s/kappa.csv' % self.ring, '--data', 'wL=%s/wL.csv' % self.ring,
+                '--data', 'wR=%s/wR.csv' % self.ring]
+
+    def solve(self, out, extra=(), mesh=None):
+        cmd = [self.args.costate, 'solve', model_path(self.args.model)] + self.data() + [
+            '--mesh', str(mesh or self.args.mesh), '--solver', self.args.solver, '-o', out, '--force', '--quiet'] + list(extra)
+        rc, text, wall = run(cmd)
+        summary = None
+        if os.path.exists(os.path.join(out, 'summary.json')):
+            summary = json.load(open(os.path.join(out, 'summary.json')))
+        ok = rc == 0 and summary is not None and summary.get('status') == 'converged'
+        if not ok:
+            print(text[-3000:])
+            raise SystemExit('FAIL: %s did not converge (exit %d)' % (' '.join(cmd), rc))
+        summary['wall'] = wall
+        return summary
+
+
+def lap_time(out, ring):
+    """Lap time integral (1 - n kappa)/(V cos alpha) ds of a solution (trapezoidal rule)."""
+    import numpy as np
+    sol = np.genfromtxt(os.path.join(out, 'solution.csv'), delimiter=',', names=True)
+    k = np.genfromtxt(os.path.join(ring, 'kappa.csv'), delimiter=',', names=True)
+    kappa = np.interp(sol['s'], k['s'], k['kappa'])
+    return float(np.trapz((1 - sol['n'] * kappa) / (sol['V'] * np.cos(sol['alpha'])), sol['s']))
+
+
+def cmd_export(args):
+    rc, text, _ = run([args.costate, 'track', 'export', TRACK, '-o', os.path.join(args.work, 'ring'), '--force'])
+    print(text)
+    return rc
+
+
+def cmd_qss(args):
+    lap = Lap(args)
+    out = os.path.join(args.work, 'qss', args.model)
+    s = lap.solve(out)
+    print('%s: converged, %d iterations, objective %.6f, lap time %.4f s, %.1f s wall' %
+          (args.model, s['total_iterations'], s['objective']['total'], lap_time(out, lap.ring), s['wall']))
+    cmd = ['/usr/bin/python3' if os.path.exists('/usr/bin/python3') else sys.executable,
+           os.path.join(HERE, 'qss_check.py'), out, '--kappa', os.path.join(lap.ring, 'kappa.csv'),
+           '--json', os.path.join(out, 'qss.json')]
+    if 'cyclic' in args.model:
+        cmd.append('--cyclic')
+    rc, text, _ = run(cmd)
+    print(text)
+    return rc
+
+
+def cmd_ordering(args):
+    lap = Lap(args)
+    base = os.path.join(args.work, 'ordering', args.model)
+    cases = [('base', [], 0), ('mu+5%', ['--set', 'mu=1.05'], -1), ('mu-5%', ['--set', 'mu=0.95'], +1),
+             ('P+10%', ['--set', 'P=253000'], -1), ('P-10%', ['--set', 'P=207000'], +1),
+             ('m+10%', ['--set', 'm=1320'], +1), ('cD+10%', ['--set', 'cD=0.825'], +1)]
+    times = {}
+    failures = []
+    for name, extra, _ in cases:  # every case from the naive start: the continuation is not tuned per case
+        out = os.path.join(base, name.replace('%', 'pc').replace('+', 'plus').replace('-', 'minus'))
+        s = lap.solve(out, extra)
+        times[name] = lap_time(out, lap.ring)
+        print('%-8s lap time %.4f s  objective %.6f  %4d iterations  %.1f s' %
+              (name, times[name], s['objective']['total'], s['total_iterations'], s['wall']))
+    for name, _, sign in cases[1:]:
+        d = times[name] - times['base']
+        good = d * sign > 0
+        print('%-8s %+.4f s than the base: %s' % (name, d, 'ok' if good else 'WRONG ORDER'))
+        if not good:
+            failures.append(name)
+    print('%d passed, %d failed' % (len(cases) - 1 - len(failures), len(failures)))
+    return 1 if failures else 0
+
+
+def cmd_sensitivity(args):
+    lap = Lap(args)
+    root = os.path.join(args.work, 'sensitivity', args.model)
+    base = os.path.join(root, 'base')
+    s = lap.solve(base)
+    sens = s['sensitivity_dJ_dc']
+    print('base: objective %.10f, %d iterations' % (s['objective']['total'], s['total_iterations']))
+    failures = 0
+    for name in args.constants:
+        c = s['constants'][name]
+        h = args.step * abs(c)
+        J = []
+        for sign in (+1, -1):
+            out = os.path.join(root, '%s_%s' % (name, 'plus' if sign > 0 else 'minus'))
+            # warm start from the base solution at the perturbed value: the same optimum, moved a little
+            r = lap.solve(out, ['--guess', os.path.join(base, 'solution.csv'), '--no-continuation',
+                                '--set', '%s=%.17g' % (name, c + sign * h)])
+            J.append(r['objective']['total'])
+        fd = (J[0] - J[1]) / (2 * h)
+        rel = abs(sens[name] - fd) / max(abs(fd), 1e-300)
+        ok = rel < args.tol
+        failures += not ok
+        print('dJ/d%-3s summary %.10e  central difference (h = %.3g) %.10e  relative difference %.2e  %s' %
+              (name, sens[name], h, fd, rel, 'ok' if ok else 'FAIL'))
+    print('%d passed, %d failed' % (len(args.constants) - failures, failures))
+    return 1 if failures else 0
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument('command', choices=['export', 'qss', 'ordering', 'sensitivity'])
+    ap.add_argument('work')
+    ap.add_argument('model', nargs='?', default='point_mass_ring')
+    ap.add_argument('--costate', default=os.path.join(ROOT, 'build', 'cli', 'costate'))
+    ap.add_argument('--solver', default='kinsol')
+    ap.add_argument('--mesh', type=int, default=500)
+    ap.add_argument('--step', type=float, default=1e-3, help='relative step of the central differences')
+    ap.add_argument('--tol', type=float, default=1e-3)
+    ap.add_argument('--constants', nargs='+', default=['m', 'P', 'mu'])
+    args = ap.parse_args()
+    os.makedirs(args.work, exist_ok=True)
+    return {'export': cmd_export, 'qss': cmd_qss, 'ordering': cmd_ordering, 'sensitivity': cmd_sensitivity}[args.command](args)
+
+
+if __name__ == '__main__':
+    sys.exit(main())
