@@ -1,26 +1,70 @@
-# Minimum lap time of a point-mass car on the embedded circuit costate_ring, open lap.
+# Minimum lap time of a point-mass car on the embedded circuit costate_ring: the OPEN lap (start
+# fixed on the line, final state free, as in the seed paper). point_mass_ring_cyclic.yaml is the same
+# model with the periodic lap (it differs only in the lines marked "# open lap"; a test checks that).
+#
+#   costate track export examples/tracks/costate_ring.yaml -o ring
+#   costate solve examples/laps/point_mass_ring.yaml --data kappa=ring/kappa.csv \
+#       --data wL=ring/wL.csv --data wR=ring/wR.csv --mesh 3000 --solver kinsol -o out/lap
+#
+# (examples/laps/README.md: results, the checks, and why --solver kinsol.)
+#
+# Curvilinear coordinates (docs method.md section 8): s is the arclength of the road's reference
+# line, kappa(s) its curvature (positive turning left), wL(s), wR(s) the half-widths; n is the
+# lateral offset (positive left), alpha the heading of the velocity relative to the road, V the
+# speed. A point mass has no side slip, so ds/dt = V cos(alpha) / (1 - n kappa) and every time
+# derivative is divided by ds/dt:
+#   n'     = V sin(alpha) / sdot            = (1 - n kappa) tan(alpha)
+#   alpha' = (ay / V) / sdot - kappa        (the velocity turns at ay / V)
+#   V'     = (ax - cD V^2 / m) / sdot       (ax: tyre force / m; drag cD V^2)
+# Lap time = integral 1/sdot ds.
+#
+# Forces as states, their rates as controls. ax and ay (the tyre force per unit mass, along and
+# across the velocity) are states; the controls jx, jy in [-1, 1] set their rates,
+# d(ax)/dt = jx_max jx. Then the controls enter the dynamics linearly and the cost only through
+# their cos_log bounds, so the generator eliminates them in closed form (docs/model-format.md, "How
+# the controls are eliminated", case 1), and the friction ellipse, the power limit and the road edges
+# are path constraints on the states. With ax, ay as controls directly, the Hamiltonian is linear in
+# them: the control equations need the inner Newton, which fails where the exterior penalty
+# switches on (its curvature changes by 1e4 within one step), and straights are singular arcs. The
+# rate limit, 1000 m/s^3, swings the force from -1 g to +1 g in 0.02 s (under one mesh interval of
+# 1.2 m at racing speed): the lap is the instantaneous point mass's lap to within 0.7 % in speed at
+# the worst point (the chicane's curvature reversal) and 0.01 % in lap time (tests/laps/qss_check.py).
+#
+# Vehicle: the TUMFTM single-track race car (global_racetrajectory_optimization, params/racecar.ini,
+# LGPL-3.0, as listed in ../shared/design/vehicles.md): mass 1200 kg, power 230 kW, drag
+# 0.75 kg/m (= rho cw A / 2), mu = 1.0, a friction circle (longitudinal = lateral grip). Not used:
+# its downforce (0.45 + 0.75 kg/m), drive-force (7 kN) and brake-force (20 kN) limits, rolling
+# resistance and v <= 70 m/s (the top speed here is (P/cD)^(1/3) = 67.4 m/s anyway).
+#
+# The domain is the road's length, written here as a number (the toolkit has no way to take it from
+# the data or from the track): costate track export examples/tracks/costate_ring.yaml prints
+# "model domain: [0, 3625.5262348686997]". The exported tables end exactly there; a domain even
+# 1e-9 m longer is refused.
 name: point_mass_ring
 independent: s
 domain: [0, 3625.5262348686997]
 constants:
-  m: 1200
-  P: 230000
-  cD: 0.75
-  mu: 1.0
-  g: 9.81
-  margin: 0.8
-  V_start: 45
-  jx_max: 1000
-  jy_max: 1000
+  m: 1200              # kg, TUMFTM racecar.ini
+  P: 230000            # W, engine power, TUMFTM racecar.ini
+  cD: 0.75             # kg/m, drag rho cw A / 2, TUMFTM racecar.ini
+  mu: 1.0              # tyre-road friction, TUMFTM racecar.ini
+  g: 9.81              # m/s^2
+  margin: 0.8          # m, half the car's 1.6 m track (TUMFTM racecar.ini): the centre stays this far inside the edges
+  V_start: 45          # m/s, speed on the start line (open lap; the periodic lap passes it at 45.7 m/s)   # open lap
+  jx_max: 1000         # m/s^3, rate limit of ax (numerical device, see above)
+  jy_max: 1000         # m/s^3, rate limit of ay
+  # continuation only (method.md section 5): weight of the lap time, and of a tracking term that
+  # makes the naive start (centre line at V_ref) the solution of the first problem
   w_time: 1
   w_track: 0
-  V_ref: 20
-data: [kappa, wL, wR]
+  n_ref: 1             # m
+  V_ref: 20            # m/s, a slow speed on any circuit
+data: [kappa, wL, wR]  # costate track export: kappa.csv, wL.csv, wR.csv (linear interpolation is exact for segment tracks)
 states: [n, alpha, V, ax, ay]
 controls: [jx, jy]
 definitions:
   K: kappa(s)
-  sdot: V*cos(alpha)/(1 - n*K)
+  sdot: V*cos(alpha)/(1 - n*K)          # ds/dt
 dynamics:
   ode:
     n: (1 - n*K)*tan(alpha)
@@ -29,23 +73,36 @@ dynamics:
     ax: jx_max*jx/sdot
     ay: jy_max*jy/sdot
 cost:
-  lagrange: w_time/sdot + w_track*((n/margin)^2 + ((V - V_ref)/V_ref)^2)
+  # the lap time (w_time = 1, w_track = 0 once the continuation is done) plus the penalties below
+  lagrange: w_time/sdot + w_track*((n/n_ref)^2 + ((V - V_ref)/V_ref)^2)
 controls_bounds:
+  # barriers on the rates; with epsilon 1e-3 they cost 0.03 s of objective on the lap
   jx: {min: -1, max: 1, penalty: cos_log, epsilon: 1e-3, tolerance: 1e-2}
   jy: {min: -1, max: 1, penalty: cos_log, epsilon: 1e-3, tolerance: 1e-2}
 constraints:
+  # friction ellipse (a circle with this car's data), engine power m V ax <= P, road edges;
+  # exterior penalties: at the final values the ellipse is exceeded by at most 0.2 % (midpoints)
   friction: {expr: (ax/(mu*g))^2 + (ay/(mu*g))^2 - 1, penalty: exterior, epsilon: 1e-3, tolerance: 1e-2}
   engine: {expr: m*V*ax/P - 1, penalty: exterior, epsilon: 1e-3, tolerance: 1e-2}
   road: {expr: n, min: margin - wR(s), max: wL(s) - margin, penalty: exterior, epsilon: 1e-2, tolerance: 0.01}
 boundary:
-  initial: {n: 0, alpha: 0, V: V_start}
+  initial: {n: 0, alpha: 0, V: V_start}   # ax, ay free at the start, everything free at the end   # open lap
 guess:
-  states: {V: 20}
-mesh: {intervals: 500}
+  states: {V: V_ref}                      # the naive start: centre line, constant speed, zero costates
+mesh: {intervals: 500}                    # tests and quick runs; the full lap: --mesh 3000
+# From the naive start to the lap, with nothing that depends on the track (the same phases solve the
+# periodic lap and every parameter variation of tests/laps):
+#  1. at s = 0 the problem is to follow the centre line at V_ref (the naive start is its solution
+#     but for the dynamics); the lap-time weight rises to 1 while the tracking weight falls
+#     geometrically to 1e-6; loose penalties (tolerances 0.1) throughout;
+#  2. the tracking term goes, the penalties tighten to their final tolerances;
+#  3. the rate barriers sharpen (epsilon 1e-2 -> 1e-3).
+# A constant keeps its value from phase to phase; the file's values are the final ones, so phase 1
+# states the loose values it starts from.
 continuation:
   - name: leave the centre line
     blend: {w_time: [0, 1], w_track: [1e-2, 1e-6], friction_tolerance: [0.1, 0.1], engine_tolerance: [0.1, 0.1], road_tolerance: [0.1, 0.1], jx_epsilon: [1e-2, 1e-2], jy_epsilon: [1e-2, 1e-2]}
   - name: tighten the penalties
-    blend: {w_track: [1e-6, 0], friction_tolerance: [0.1, 1e-2], engine_tolerance: [0.1, 1e-2], road_tolerance: [0.1, 0.01], jx_epsilon: [1e-2, 1e-2], jy_epsilon: [1e-2, 1e-2]}
+    blend: {w_track: [1e-6, 0], friction_tolerance: [0.1, 1e-2], engine_tolerance: [0.1, 1e-2], road_tolerance: [0.1, 0.01]}
   - name: sharpen the force rates
     blend: {jx_epsilon: [1e-2, 1e-3], jy_epsilon: [1e-2, 1e-3]}

@@ -22,3 +22,5 @@ add_test(NAME laps_ordering COMMAND ${COSTATE_LAPS_PYTHON} ${laps_driver} orderi
 add_test(NAME laps_sensitivity COMMAND ${COSTATE_LAPS_PYTHON} ${laps_driver} sensitivity ${laps_work} point_mass_ring --mesh 500 ${laps_cli})
 set_tests_properties(laps_qss_open laps_qss_cyclic laps_ordering laps_sensitivity PROPERTIES
   FIXTURES_REQUIRED laps_ring LABELS laps TIMEOUT 900)
+add_test(NAME laps_models_agree COMMAND ${COSTATE_LAPS_PYTHON} ${laps_driver} agree ${laps_work})
+set_tests_properties(laps_models_agree PROPERTIES LABELS laps)

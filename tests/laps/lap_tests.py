@@ -2,6 +2,7 @@
 """End-to-end tests of the point-mass lap models (examples/laps/), run by ctest (tests/laps/CMakeLists.txt).
 
   lap_tests.py export   WORK                      costate track export of costate_ring into WORK/ring
+  lap_tests.py agree    WORK                      the open and the periodic model files are one model
   lap_tests.py qss      WORK MODEL [--mesh N]      solve from the naive start, then qss_check.py (1 %)
   lap_tests.py ordering WORK MODEL [--mesh N]      more grip / more power never slower, heavier / more drag never faster
   lap_tests.py sensitivity WORK MODEL [--mesh N]   summary.json's dJ/dc against central differences (1e-3)
@@ -68,6 +69,26 @@ def cmd_export(args):
     rc, text, _ = run([args.costate, 'track', 'export', TRACK, '-o', os.path.join(args.work, 'ring'), '--force'])
     print(text)
     return rc
+
+
+def model_body(name, marker):
+    """The model file from its name: line on, without the name and the lines ending in MARKER."""
+    lines = open(model_path(name)).read().split('\n')
+    start = next(i for i, line in enumerate(lines) if line.startswith('name:'))
+    return [line for line in lines[start + 1:] if not line.rstrip().endswith(marker)]
+
+
+def cmd_agree(args):
+    a = model_body('point_mass_ring', '# open lap')
+    b = model_body('point_mass_ring_cyclic', '# periodic lap')
+    if a != b:
+        import difflib
+        print('\n'.join(difflib.unified_diff(a, b, 'point_mass_ring.yaml', 'point_mass_ring_cyclic.yaml', lineterm='')))
+        print('0 passed, 1 failed')
+        return 1
+    print('the two lap models agree but for their boundary lines (%d lines compared)' % len(a))
+    print('1 passed, 0 failed')
+    return 0
 
 
 def cmd_qss(args):
@@ -140,7 +161,7 @@ def cmd_sensitivity(args):
 
 def main():
     ap = argparse.ArgumentParser()
-    ap.add_argument('command', choices=['export', 'qss', 'ordering', 'sensitivity'])
+    ap.add_argument('command', choices=['export', 'agree', 'qss', 'ordering', 'sensitivity'])
     ap.add_argument('work')
     ap.add_argument('model', nargs='?', default='point_mass_ring')
     ap.add_argument('--costate', default=os.path.join(ROOT, 'build', 'cli', 'costate'))
@@ -151,7 +172,7 @@ def main():
     ap.add_argument('--constants', nargs='+', default=['m', 'P', 'mu'])
     args = ap.parse_args()
     os.makedirs(args.work, exist_ok=True)
-    return {'export': cmd_export, 'qss': cmd_qss, 'ordering': cmd_ordering, 'sensitivity': cmd_sensitivity}[args.command](args)
+    return {'export': cmd_export, 'agree': cmd_agree, 'qss': cmd_qss, 'ordering': cmd_ordering, 'sensitivity': cmd_sensitivity}[args.command](args)
 
 
 if __name__ == '__main__':
