@@ -22,6 +22,7 @@
 #include <sstream>
 
 #include "commands.hpp"
+#include "json_reader.hpp"
 #include "costate/data_table.hpp"
 #include "costate/did_you_mean.hpp"
 #include "costate/errors.hpp"
@@ -35,112 +36,6 @@ namespace costate::cli {
 namespace fs = std::filesystem;
 
 namespace {
-
-// The few fields of summary.json this command needs, read by a small JSON parser (the same
-// grammar as verify_command.cpp's reader; a shared cli/json_reader.hpp would serve both).
-struct JsonValue {
-  enum class Type { kNull, kBool, kNumber, kString, kArray, kObject } type = Type::kNull;
-  double number = 0.0;
-  bool boolean = false;
-  std::string string;
-  std::vector<JsonValue> array;
-  std::vector<std::pair<std::string, JsonValue>> object;
-  const JsonValue* Find(const std::string& key) const {
-    for (const auto& kv : object)
-      if (kv.first == key) return &kv.second;
-    return nullptr;
-  }
-};
-
-class JsonReader {
- public:
-  JsonReader(std::string text, std::string origin) : s_(std::move(text)), origin_(std::move(origin)) {}
-  JsonValue Parse() {
-    JsonValue v = Value();
-    Space();
-    if (i_ != s_.size()) Fail("unexpected text after the JSON value");
-    return v;
-  }
-
- private:
-  [[noreturn]] void Fail(const std::string& what) const {
-    int line = 1;
-    for (size_t k = 0; k < i_ && k < s_.size(); ++k) line += s_[k] == '\n';
-    throw InputError(origin_ + ":" + std::to_string(line) + ": invalid JSON: " + what);
-  }
-  void Space() {
-    while (i_ < s_.size() && std::isspace(static_cast<unsigned char>(s_[i_]))) ++i_;
-  }
-  bool Eat(char c) {
-    Space();
-    if (i_ < s_.size() && s_[i_] == c) return ++i_, true;
-    return false;
-  }
-  void Expect(char c) {
-    if (!Eat(c)) Fail(std::string("expected '") + c + "'");
-  }
-  std::string String() {
-    Expect('"');
-    std::string out;
-    while (i_ < s_.size() && s_[i_] != '"') {
-      char c = s_[i_++];
-      if (c == '\\' && i_ < s_.size()) {
-        const char e = s_[i_++];
-        if (e == 'n') c = '\n';
-        else if (e == 't') c = '\t';
-        else if (e == 'u' && i_ + 4 <= s_.size()) c = static_cast<char>(std::strtol(s_.substr(i_, 4).c_str(), nullptr, 16)), i_ += 4;
-        else c = e;
-      }
-      out += c;
-    }
-    Expect('"');
-    return out;
-  }
-  JsonValue Value() {
-    Space();
-    if (i_ >= s_.size()) Fail("unexpected end");
-    JsonValue v;
-    const char c = s_[i_];
-    if (c == '{') {
-      ++i_;
-      v.type = JsonValue::Type::kObject;
-      if (Eat('}')) return v;
-      do {
-        Space();
-        std::string key = String();
-        Expect(':');
-        v.object.emplace_back(std::move(key), Value());
-      } while (Eat(','));
-      Expect('}');
-    } else if (c == '[') {
-      ++i_;
-      v.type = JsonValue::Type::kArray;
-      if (Eat(']')) return v;
-      do v.array.push_back(Value());
-      while (Eat(','));
-      Expect(']');
-    } else if (c == '"') {
-      v.type = JsonValue::Type::kString;
-      v.string = String();
-    } else if (s_.compare(i_, 4, "true") == 0 || s_.compare(i_, 5, "false") == 0) {
-      v.type = JsonValue::Type::kBool;
-      v.boolean = s_[i_] == 't';
-      i_ += v.boolean ? 4 : 5;
-    } else if (s_.compare(i_, 4, "null") == 0) {
-      i_ += 4;
-    } else {
-      const char* begin = s_.c_str() + i_;
-      char* end = nullptr;
-      v.number = std::strtod(begin, &end);
-      if (end == begin) Fail(std::string("unexpected character '") + c + "'");
-      v.type = JsonValue::Type::kNumber;
-      i_ += static_cast<size_t>(end - begin);
-    }
-    return v;
-  }
-  std::string s_, origin_;
-  size_t i_ = 0;
-};
 
 struct DirectArgs {
   std::string outdir;
@@ -261,19 +156,16 @@ int VerifyDirect(const std::vector<std::string>& raw_args) {
   try {
     for (const fs::path& p : {summary_path, solution_path})
       if (!fs::exists(p)) throw InputError(p.string() + " does not exist (run costate solve -o " + outdir.string() + " first)");
-    std::ifstream in(summary_path);
-    std::stringstream text;
-    text << in.rdbuf();
-    const JsonValue summary = JsonReader(text.str(), summary_path.string()).Parse();
-    if (summary.type != JsonValue::Type::kObject) throw InputError(summary_path.string() + ": not a JSON object");
-    const JsonValue* model = summary.Find("model");
+    const Json summary = ReadJsonFile(summary_path);
+    if (summary.type != Json::Type::kObject) throw InputError(summary_path.string() + ": not a JSON object");
+    const Json* model = summary.Find("model");
     if (model) {
-      if (const JsonValue* hash = model->Find("hash"); hash && hash->type == JsonValue::Type::kString) summary_hash = hash->string;
+      if (const Json* hash = model->Find("hash"); hash && hash->type == Json::Type::kString) summary_hash = hash->string;
     }
     model_file = args.model;
     if (model_file.empty()) {
-      const JsonValue* file = model ? model->Find("file") : nullptr;
-      if (!file || file->type != JsonValue::Type::kString)
+      const Json* file = model ? model->Find("file") : nullptr;
+      if (!file || file->type != Json::Type::kString)
         throw InputError(summary_path.string() + ": no model.file (give the model with --model FILE)");
       model_file = file->string;
     }
@@ -287,17 +179,17 @@ int VerifyDirect(const std::vector<std::string>& raw_args) {
     problem = std::make_unique<Problem>(Problem::Load(build.plugin_path, build.hash));
     if (!summary_hash.empty() && summary_hash != build.hash)
       notes.push_back("the model hash " + build.hash + " differs from the solve's " + summary_hash);
-    if (const JsonValue* status = summary.Find("status"); status && status->type == JsonValue::Type::kString && status->string != "converged")
+    if (const Json* status = summary.Find("status"); status && status->type == Json::Type::kString && status->string != "converged")
       notes.push_back("the solve did not converge (status '" + status->string + "'): its last iterate is compared");
 
     std::vector<double> constants = problem->DefaultConstants();
-    if (const JsonValue* c = summary.Find("constants"); c && c->type == JsonValue::Type::kObject) {
+    if (const Json* c = summary.Find("constants"); c && c->type == Json::Type::kObject) {
       for (const auto& [name, value] : c->object) {
         const int k = problem->FindConstant(name);
         if (k < 0)
           throw InputError(summary_path.string() + ": unknown constant '" + name + "' of model '" + problem->Name() + "'" +
                            Suggestion(name, problem->ConstantNames()));
-        if (value.type != JsonValue::Type::kNumber) throw InputError(summary_path.string() + ": constant '" + name + "' is not a number");
+        if (value.type != Json::Type::kNumber) throw InputError(summary_path.string() + ": constant '" + name + "' is not a number");
         constants[k] = value.number;
       }
     } else {
@@ -318,12 +210,12 @@ int VerifyDirect(const std::vector<std::string>& raw_args) {
     }
 
     solution = Solution::ReadCsv(solution_path.string(), *problem, &notes);
-    if (const JsonValue* params = summary.Find("parameters"); params && params->type == JsonValue::Type::kObject) {
+    if (const Json* params = summary.Find("parameters"); params && params->type == Json::Type::kObject) {
       std::vector<double> rho(problem->NumParams(), std::nan(""));
       int found = 0;
       for (const auto& [name, value] : params->object)
         for (int k = 0; k < problem->NumParams(); ++k)
-          if (problem->ParamNames()[k] == name && value.type == JsonValue::Type::kNumber) rho[k] = value.number, ++found;
+          if (problem->ParamNames()[k] == name && value.type == Json::Type::kNumber) rho[k] = value.number, ++found;
       if (found == problem->NumParams()) solution.rho = rho;
     }
     const Mesh mesh(solution.nodes);
