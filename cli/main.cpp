@@ -40,6 +40,8 @@ solve options:
   --continuation NAME=A:B  replace the model's continuation by one phase blending NAME from A to B;
                            repeatable (all in one phase)
   --no-continuation        solve once at the constants' values, ignoring the model's continuation
+  --verify KIND            after a converged solve, run costate verify --KIND OUTDIR (shooting or direct;
+                           repeatable); a failed verification makes the exit code 1
   --restricted             newton: the restricted acceptance test theta <= 1 - lambda/4
   -o, --output OUTDIR      where to write results (default: out/<model name>)
   --force                  overwrite an OUTDIR that already holds results

@@ -64,6 +64,7 @@ struct SolveArgs {
   std::vector<ContinuationParameter> continuation;
   bool no_continuation = false;
   bool restricted = false;
+  std::vector<std::string> verify;  // "shooting", "direct": run `costate verify` after the solve
   std::string output;
   bool force = false;
   bool quiet = false;
@@ -134,6 +135,10 @@ SolveArgs ParseSolveArgs(const std::vector<std::string>& args) {
       a.no_continuation = true;
     } else if (arg == "--restricted") {
       a.restricted = true;
+    } else if (arg == "--verify") {
+      const std::string kind = value();
+      if (kind != "shooting" && kind != "direct") BadArgument("--verify expects shooting or direct, got '" + kind + "'");
+      a.verify.push_back(kind);
     } else if (arg == "-o" || arg == "--output") {
       a.output = value();
     } else if (arg == "--force") {
@@ -451,7 +456,16 @@ int Solve(const std::vector<std::string>& raw_args) {
   }
   if (!st.ok()) std::cerr << "costate solve: could not write the solution: " << st.message << "\n";
   if (!converged) std::cerr << "costate solve: not converged: " << message << "\n";
-  return converged ? kExitConverged : kExitNotConverged;
+  // --verify: the same checks as `costate verify --shooting|--direct OUTDIR` on the files just written.
+  int verdict = kExitConverged;
+  if (converged)
+    for (const std::string& kind : args.verify) {
+      std::vector<std::string> verify_args = {"--" + kind, outdir.string()};
+      if (!args.model.empty()) verify_args.insert(verify_args.end(), {"--model", args.model});
+      const int rc = Verify(verify_args);
+      if (rc != kExitConverged) verdict = kExitNotConverged;
+    }
+  return converged ? verdict : kExitNotConverged;
 }
 
 // `costate solvers`: every backend with its availability; `costate solvers NAME`: its options.

@@ -92,6 +92,16 @@ TEST_CASE("solve: converged run writes solution, midpoints, summary and log (exi
   }
 }
 
+TEST_CASE("solve --verify shooting and direct run both checks on the written files (exit 0)", "[cli]") {
+  fs::remove_all(Out("verified"));
+  Run r = Costate("solve " + Example("hager") + " -o " + Out("verified") + " --quiet --verify shooting --verify direct");
+  INFO(r.output);
+  CHECK(r.code == 0);
+  CHECK(fs::exists(fs::path(Out("verified")) / "verify_shooting.json"));
+  CHECK(fs::exists(fs::path(Out("verified")) / "verify_direct.json"));
+  CHECK(Costate("solve " + Example("hager") + " -o " + Out("verified") + " --force --verify sideways").code == 2);
+}
+
 TEST_CASE("solve: --set of an unknown constant is a clear error (exit 2)", "[cli]") {
   Run r = Costate("solve " + Example("pendulum_theta") + " --set masss=2 -o " + Out("bad_set") + " --quiet --force");
   CHECK(r.code == 2);
