@@ -1,0 +1,55 @@
+#!/usr/bin/env bash
+# The point-mass lap of the embedded circuit costate_ring at 3000 intervals (issue 5), open and
+# periodic (examples/laps/point_mass_ring.yaml, point_mass_ring_cyclic.yaml), each from the naive
+# start through the model's continuation. Prints per lap: lap time, mesh points, unknowns
+# (equations), Newton iterations per continuation phase and in total, final scaled residual, the
+# solve's time and the command's wall time (generation and compilation are cached: the first run
+# of a model file adds them, printed as 'compile').
+#
+#   bench/lap_point_mass.sh [INTERVALS] [SOLVER]      defaults 3000 kinsol
+#   COSTATE=path/to/costate  the CLI (default build/cli/costate)
+#
+# SOLVER kinsol: the default newton backend does not get past the first continuation step of these
+# models (examples/laps/README.md, "Solver"); kinsol runs the same Newton systems with a line search.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+costate=${COSTATE:-build/cli/costate}
+intervals=${1:-3000}
+solver=${2:-kinsol}
+out=$(mktemp -d)
+trap 'rm -rf "$out"' EXIT
+"$costate" track export examples/tracks/costate_ring.yaml -o "$out/ring" > /dev/null
+data=(--data kappa="$out/ring/kappa.csv" --data wL="$out/ring/wL.csv" --data wR="$out/ring/wR.csv")
+echo "costate_ring, $intervals intervals, solver $solver, $(nproc) cores, load $(cut -d' ' -f1-3 /proc/loadavg)"
+for model in point_mass_ring point_mass_ring_cyclic; do
+  start=$(date +%s.%N)
+  "$costate" solve "examples/laps/$model.yaml" "${data[@]}" --mesh "$intervals" --solver "$solver" \
+    -o "$out/$model" --quiet --force > "$out/$model.log" 2>&1 || { tail -20 "$out/$model.log"; exit 1; }
+  end=$(date +%s.%N)
+  /usr/bin/python3 - "$out/$model" "$out/ring/kappa.csv" "$model" "$start" "$end" <<'PY'
+import json, sys
+from collections import OrderedDict
+import numpy as np
+out, kappa_csv, model, start, end = sys.argv[1], sys.argv[2], sys.argv[3], float(sys.argv[4]), float(sys.argv[5])
+d = json.load(open(out + '/summary.json'))
+sol = np.genfromtxt(out + '/solution.csv', delimiter=',', names=True)
+k = np.genfromtxt(kappa_csv, delimiter=',', names=True)
+kappa = np.interp(sol['s'], k['s'], k['kappa'])
+lap = np.trapz((1 - sol['n'] * kappa) / (sol['V'] * np.cos(sol['alpha'])), sol['s'])
+phases = OrderedDict()
+for c in d['continuation']:
+    p = phases.setdefault(c['phase'], [0, 0, 0])
+    p[0] += c['iterations']; p[1] += 1; p[2] += not c['converged']
+t = d['timings_seconds']
+print('%s: %s' % (model, d['status']))
+print('  lap time            %.3f s (objective %.6f, of which penalties %.4f)' % (lap, d['objective']['total'], d['objective']['penalty']))
+print('  mesh points         %d (%d intervals)' % (d['mesh']['intervals'] + 1, d['mesh']['intervals']))
+print('  unknowns/equations  %d (Jacobian nonzeros %d)' % (d['mesh']['unknowns'], d['mesh']['jacobian_nonzeros']))
+for name, (it, solves, failed) in phases.items():
+    print('  phase %-22s %5d Newton iterations in %2d solves (%d failed and retried with a shorter step)' % ("'" + name + "'", it, solves, failed))
+print('  total               %d Newton iterations' % d['total_iterations'])
+print('  final residual      %.2e (scaled)' % d['solver']['final_scaled_residual'])
+print('  V min / max         %.2f / %.2f m/s' % (sol['V'].min(), sol['V'].max()))
+print('  wall time           %.1f s (solve %.1f s, compile %.1f s)' % (end - start, t['solve'], t['compile']))
+PY
+done
