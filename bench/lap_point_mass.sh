@@ -9,6 +9,10 @@
 #   bench/lap_point_mass.sh [INTERVALS] [SOLVER]      defaults 3000 kinsol
 #   COSTATE=path/to/costate  the CLI (default build/cli/costate)
 #
+# When ../shared/tracks/tumftm/Catalunya.csv is there, the periodic lap of Catalunya follows with
+# the same model file and the same continuation (nothing tuned for that track): a copy of the model
+# whose domain is Catalunya's length, since a model's domain can only be a number written in it.
+#
 # SOLVER kinsol: the default newton backend does not get past the first continuation step of these
 # models (examples/laps/README.md, "Solver"); kinsol runs the same Newton systems with a line search.
 set -euo pipefail
@@ -21,12 +25,25 @@ trap 'rm -rf "$out"' EXIT
 "$costate" track export examples/tracks/costate_ring.yaml -o "$out/ring" > /dev/null
 data=(--data kappa="$out/ring/kappa.csv" --data wL="$out/ring/wL.csv" --data wR="$out/ring/wR.csv")
 echo "costate_ring, $intervals intervals, solver $solver, $(nproc) cores, load $(cut -d' ' -f1-3 /proc/loadavg)"
-for model in point_mass_ring point_mass_ring_cyclic; do
+cases=(point_mass_ring point_mass_ring_cyclic)
+catalunya=../shared/tracks/tumftm/Catalunya.csv
+if [ -f "$catalunya" ]; then
+  length=$("$costate" track export "$catalunya" -o "$out/catalunya" | sed -n 's/^model domain: \[0, \(.*\)\]$/\1/p')
+  sed -e "s/^domain: .*/domain: [0, $length]/" -e "s/^name: .*/name: point_mass_catalunya_cyclic/" \
+    examples/laps/point_mass_ring_cyclic.yaml > "$out/point_mass_catalunya_cyclic.yaml"
+  cases+=(point_mass_catalunya_cyclic)
+fi
+for model in "${cases[@]}"; do
+  file="examples/laps/$model.yaml"; tables=("${data[@]}"); kappa="$out/ring/kappa.csv"
+  if [ "$model" = point_mass_catalunya_cyclic ]; then
+    file="$out/$model.yaml"; kappa="$out/catalunya/kappa.csv"
+    tables=(--data kappa="$kappa" --data wL="$out/catalunya/wL.csv" --data wR="$out/catalunya/wR.csv" --interpolation spline)
+  fi
   start=$(date +%s.%N)
-  "$costate" solve "examples/laps/$model.yaml" "${data[@]}" --mesh "$intervals" --solver "$solver" \
+  "$costate" solve "$file" "${tables[@]}" --mesh "$intervals" --solver "$solver" \
     -o "$out/$model" --quiet --force > "$out/$model.log" 2>&1 || { tail -20 "$out/$model.log"; exit 1; }
   end=$(date +%s.%N)
-  /usr/bin/python3 - "$out/$model" "$out/ring/kappa.csv" "$model" "$start" "$end" <<'PY'
+  /usr/bin/python3 - "$out/$model" "$kappa" "$model" "$start" "$end" <<'PY'
 import json, sys
 from collections import OrderedDict
 import numpy as np
@@ -52,4 +69,5 @@ print('  final residual      %.2e (scaled)' % d['solver']['final_scaled_residual
 print('  V min / max         %.2f / %.2f m/s' % (sol['V'].min(), sol['V'].max()))
 print('  wall time           %.1f s (solve %.1f s, compile %.1f s)' % (end - start, t['solve'], t['compile']))
 PY
+  /usr/bin/python3 tests/laps/qss_check.py "$out/$model" --kappa "$kappa" $([[ $model == *cyclic ]] && echo --cyclic) | sed 's/^/  /'
 done

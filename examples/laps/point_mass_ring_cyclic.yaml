@@ -78,7 +78,7 @@ cost:
   # the lap time (w_time = 1, w_track = 0 once the continuation is done) plus the penalties below
   lagrange: w_time/sdot + w_track*((n/n_ref)^2 + ((V - V_ref)/V_ref)^2)
 controls_bounds:
-  # barriers on the rates; with epsilon 1e-3 they cost 0.03 s of objective on the lap
+  # barriers on the rates (all the penalties together add 0.009 s to the 83.2 s lap at 3000 intervals)
   jx: {min: -1, max: 1, penalty: cos_log, epsilon: 1e-3, tolerance: 1e-2}
   jy: {min: -1, max: 1, penalty: cos_log, epsilon: 1e-3, tolerance: 1e-2}
 constraints:
