@@ -8,6 +8,7 @@
 #
 #   bench/lap_point_mass.sh [INTERVALS] [SOLVER]      defaults 3000 kinsol
 #   COSTATE=path/to/costate  the CLI (default build/cli/costate)
+#   LAP_PLOTS=DIR            also draw each lap (examples/laps/plot_lap.py) to DIR/<model>.png
 #
 # When ../shared/tracks/tumftm/Catalunya.csv is there, the periodic lap of Catalunya follows with
 # the same model file and the same continuation (nothing tuned for that track): a copy of the model
@@ -69,5 +70,10 @@ print('  final residual      %.2e (scaled)' % d['solver']['final_scaled_residual
 print('  V min / max         %.2f / %.2f m/s' % (sol['V'].min(), sol['V'].max()))
 print('  wall time           %.1f s (solve %.1f s, compile %.1f s)' % (end - start, t['solve'], t['compile']))
 PY
-  /usr/bin/python3 tests/laps/qss_check.py "$out/$model" --kappa "$kappa" $([[ $model == *cyclic ]] && echo --cyclic) | sed 's/^/  /'
+  cyc=$([[ $model == *cyclic ]] && echo --cyclic || true)
+  /usr/bin/python3 tests/laps/qss_check.py "$out/$model" --kappa "$kappa" $cyc | sed 's/^/  /' || true
+  if [ -n "${LAP_PLOTS:-}" ]; then
+    mkdir -p "$LAP_PLOTS"
+    /usr/bin/python3 examples/laps/plot_lap.py "$out/$model" "$(dirname "$kappa")" --qss $cyc -o "$LAP_PLOTS/$model.png" | sed 's/^/  /'
+  fi
 done
