@@ -3,6 +3,7 @@
 #   laps_qss_open / laps_qss_cyclic   an independent quasi-steady lap along the optimal line (3000 intervals)
 #   laps_ordering                     more grip / power never slower, more mass / drag never faster (500)
 #   laps_sensitivity                  summary.json's dJ/dc for m, P, mu against central differences (500)
+#   laps_direct_cyclic                costate verify --direct (Ipopt, same mesh) of the periodic lap (500)
 # Python (numpy, scipy: scripts/install-deps) drives the CLI; /usr/bin/python3 is preferred because
 # a python3 earlier on PATH may lack numpy.
 find_program(COSTATE_LAPS_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
@@ -20,7 +21,8 @@ add_test(NAME laps_qss_open COMMAND ${COSTATE_LAPS_PYTHON} ${laps_driver} qss ${
 add_test(NAME laps_qss_cyclic COMMAND ${COSTATE_LAPS_PYTHON} ${laps_driver} qss ${laps_work} point_mass_ring_cyclic --mesh 3000 ${laps_cli})
 add_test(NAME laps_ordering COMMAND ${COSTATE_LAPS_PYTHON} ${laps_driver} ordering ${laps_work} point_mass_ring --mesh 500 ${laps_cli})
 add_test(NAME laps_sensitivity COMMAND ${COSTATE_LAPS_PYTHON} ${laps_driver} sensitivity ${laps_work} point_mass_ring --mesh 500 ${laps_cli})
-set_tests_properties(laps_qss_open laps_qss_cyclic laps_ordering laps_sensitivity PROPERTIES
+add_test(NAME laps_direct_cyclic COMMAND ${COSTATE_LAPS_PYTHON} ${laps_driver} direct ${laps_work} point_mass_ring_cyclic --mesh 500 ${laps_cli})
+set_tests_properties(laps_qss_open laps_qss_cyclic laps_ordering laps_sensitivity laps_direct_cyclic PROPERTIES
   FIXTURES_REQUIRED laps_ring LABELS laps TIMEOUT 900)
 add_test(NAME laps_models_agree COMMAND ${COSTATE_LAPS_PYTHON} ${laps_driver} agree ${laps_work})
 set_tests_properties(laps_models_agree PROPERTIES LABELS laps)

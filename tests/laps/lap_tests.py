@@ -6,6 +6,7 @@
   lap_tests.py qss      WORK MODEL [--mesh N]      solve from the naive start, then qss_check.py (1 %)
   lap_tests.py ordering WORK MODEL [--mesh N]      more grip / more power never slower, heavier / more drag never faster
   lap_tests.py sensitivity WORK MODEL [--mesh N]   summary.json's dJ/dc against central differences (1e-3)
+  lap_tests.py direct   WORK MODEL [--mesh N]      costate verify --direct (Ipopt on the solve's mesh) passes
 
 Options: --costate PATH (the CLI), --solver NAME (default kinsol: see examples/laps/README.md for
 why not the default newton). Every solve's output goes to WORK/<test>/<case>.
@@ -159,9 +160,21 @@ def cmd_sensitivity(args):
     return 1 if failures else 0
 
 
+def cmd_direct(args):
+    lap = Lap(args)
+    out = os.path.join(args.work, 'direct', args.model)
+    s = lap.solve(out)
+    print('%s: converged, %d iterations, objective %.10f' % (args.model, s['total_iterations'], s['objective']['total']))
+    rc, text, wall = run([args.costate, 'verify', '--direct', out] + lap.data() + ['--quiet'])
+    print(text.strip())
+    print('verify --direct: exit %d, %.1f s' % (rc, wall))
+    print('%d passed, %d failed' % (rc == 0, rc != 0))
+    return rc
+
+
 def main():
     ap = argparse.ArgumentParser()
-    ap.add_argument('command', choices=['export', 'agree', 'qss', 'ordering', 'sensitivity'])
+    ap.add_argument('command', choices=['export', 'agree', 'qss', 'ordering', 'sensitivity', 'direct'])
     ap.add_argument('work')
     ap.add_argument('model', nargs='?', default='point_mass_ring')
     ap.add_argument('--costate', default=os.path.join(ROOT, 'build', 'cli', 'costate'))
@@ -172,7 +185,7 @@ def main():
     ap.add_argument('--constants', nargs='+', default=['m', 'P', 'mu'])
     args = ap.parse_args()
     os.makedirs(args.work, exist_ok=True)
-    return {'export': cmd_export, 'agree': cmd_agree, 'qss': cmd_qss, 'ordering': cmd_ordering, 'sensitivity': cmd_sensitivity}[args.command](args)
+    return {'export': cmd_export, 'agree': cmd_agree, 'qss': cmd_qss, 'ordering': cmd_ordering, 'sensitivity': cmd_sensitivity, 'direct': cmd_direct}[args.command](args)
 
 
 if __name__ == '__main__':
