@@ -21,6 +21,7 @@
 #include <map>
 #include <sstream>
 
+#include "arguments.hpp"
 #include "commands.hpp"
 #include "json_reader.hpp"
 #include "costate/data_table.hpp"
@@ -53,13 +54,6 @@ struct DirectArgs {
   bool quiet = false;
 };
 
-double Number(const std::string& text, const std::string& what) {
-  char* end = nullptr;
-  const double v = std::strtod(text.c_str(), &end);
-  if (text.empty() || *end != '\0' || !std::isfinite(v)) throw InputError(what + ": '" + text + "' is not a number");
-  return v;
-}
-
 DirectArgs ParseArgs(const std::vector<std::string>& args) {
   DirectArgs a;
   const std::vector<std::string> known = {"--direct", "--start", "--tol", "--max-iterations", "--hessian", "--linear-solver",
@@ -77,10 +71,10 @@ DirectArgs ParseArgs(const std::vector<std::string>& args) {
       a.start = value();
       if (a.start != "solution" && a.start != "guess") throw InputError("--start must be solution or guess, got '" + a.start + "'");
     } else if (arg == "--tol") {
-      a.tol = Number(value(), "--tol");
+      a.tol = ParseNumber(value(), "--tol");
       if (!(a.tol > 0)) throw InputError("--tol must be positive");
     } else if (arg == "--max-iterations") {
-      const double k = Number(value(), "--max-iterations");
+      const double k = ParseNumber(value(), "--max-iterations");
       if (k < 0 || k != std::floor(k) || k > 1e9) throw InputError("--max-iterations needs a non-negative integer");
       a.max_iterations = static_cast<int>(k);
     } else if (arg == "--hessian") {
@@ -90,10 +84,10 @@ DirectArgs ParseArgs(const std::vector<std::string>& args) {
     } else if (arg == "--linear-solver") {
       a.linear_solver = value();
     } else if (arg == "--threshold") {
-      a.threshold = Number(value(), "--threshold");
+      a.threshold = ParseNumber(value(), "--threshold");
       if (!(a.threshold > 0)) throw InputError("--threshold must be positive");
     } else if (arg == "--costate-threshold") {
-      a.costate_threshold = Number(value(), "--costate-threshold");
+      a.costate_threshold = ParseNumber(value(), "--costate-threshold");
       if (!(a.costate_threshold > 0)) throw InputError("--costate-threshold must be positive");
     } else if (arg == "--model") {
       a.model = value();

@@ -8,6 +8,7 @@
 #include <map>
 #include <sstream>
 
+#include "arguments.hpp"
 #include "commands.hpp"
 #include "direct_command.hpp"
 #include "costate/adapters/ipopt_backend.hpp"
@@ -73,13 +74,6 @@ struct SolveArgs {
 
 [[noreturn]] void BadArgument(const std::string& message) { throw InputError(message); }
 
-double ParseDouble(const std::string& text, const std::string& what) {
-  char* end = nullptr;
-  double v = std::strtod(text.c_str(), &end);
-  if (text.empty() || *end != '\0' || !std::isfinite(v)) BadArgument(what + ": '" + text + "' is not a number");
-  return v;
-}
-
 std::pair<std::string, std::string> SplitAssignment(const std::string& text, const std::string& option) {
   auto eq = text.find('=');
   if (eq == std::string::npos || eq == 0 || eq + 1 == text.size())
@@ -96,12 +90,12 @@ SolveArgs ParseSolveArgs(const std::vector<std::string>& args) {
       return args[++i];
     };
     if (arg == "--mesh") {
-      double n = ParseDouble(value(), "--mesh");
+      double n = ParseNumber(value(), "--mesh");
       if (n < 1 || n != std::floor(n)) BadArgument("--mesh needs a positive number of intervals");
       a.mesh = static_cast<int>(n);
     } else if (arg == "--set") {
       auto [name, v] = SplitAssignment(value(), "--set");
-      a.set.push_back({name, ParseDouble(v, "--set " + name)});
+      a.set.push_back({name, ParseNumber(v, "--set " + name)});
     } else if (arg == "--data") {
       a.data.push_back(SplitAssignment(value(), "--data"));
     } else if (arg == "--interpolation") {
@@ -109,11 +103,11 @@ SolveArgs ParseSolveArgs(const std::vector<std::string>& args) {
     } else if (arg == "--guess") {
       a.guess = value();
     } else if (arg == "--tol") {
-      a.tol = ParseDouble(value(), "--tol");
+      a.tol = ParseNumber(value(), "--tol");
       if (!(a.tol > 0)) BadArgument("--tol must be positive");
       a.tol_given = true;
     } else if (arg == "--max-iterations") {
-      double k = ParseDouble(value(), "--max-iterations");
+      double k = ParseNumber(value(), "--max-iterations");
       if (k < 1 || k != std::floor(k)) BadArgument("--max-iterations needs a positive integer");
       a.max_iterations = static_cast<int>(k);
       a.max_iterations_given = true;
@@ -127,8 +121,8 @@ SolveArgs ParseSolveArgs(const std::vector<std::string>& args) {
       if (colon == std::string::npos) BadArgument("--continuation expects NAME=START:END, got '" + name + "=" + range + "'");
       ContinuationParameter p;
       p.name = name;
-      p.start = ParseDouble(range.substr(0, colon), "--continuation start");
-      p.end = ParseDouble(range.substr(colon + 1), "--continuation end");
+      p.start = ParseNumber(range.substr(0, colon), "--continuation start");
+      p.end = ParseNumber(range.substr(colon + 1), "--continuation end");
       if (p.start > 0 && p.end > 0 && std::max(p.start, p.end) >= 10 * std::min(p.start, p.end)) p.blend = Blend::kGeometric;
       a.continuation.push_back(p);
     } else if (arg == "--no-continuation") {

@@ -18,6 +18,7 @@
 #include <utility>
 #include <vector>
 
+#include "arguments.hpp"
 #include "commands.hpp"
 #include "json_reader.hpp"
 #include "direct_command.hpp"
@@ -53,13 +54,6 @@ struct VerifyArgs {
   std::string cache;
   bool quiet = false;
 };
-
-double ParseNumber(const std::string& text, const std::string& what) {
-  char* end = nullptr;
-  const double v = std::strtod(text.c_str(), &end);
-  if (text.empty() || *end != '\0' || !std::isfinite(v)) throw InputError(what + ": '" + text + "' is not a number");
-  return v;
-}
 
 VerifyArgs ParseVerifyArgs(const std::vector<std::string>& args) {
   VerifyArgs a;
