@@ -204,14 +204,7 @@ int VerifyDirect(const std::vector<std::string>& raw_args) {
     }
 
     solution = Solution::ReadCsv(solution_path.string(), *problem, &notes);
-    if (const Json* params = summary.Find("parameters"); params && params->type == Json::Type::kObject) {
-      std::vector<double> rho(problem->NumParams(), std::nan(""));
-      int found = 0;
-      for (const auto& [name, value] : params->object)
-        for (int k = 0; k < problem->NumParams(); ++k)
-          if (problem->ParamNames()[k] == name && value.type == Json::Type::kNumber) rho[k] = value.number, ++found;
-      if (found == problem->NumParams()) solution.rho = rho;
-    }
+    if (auto rho = ParametersFromSummary(summary, problem->ParamNames()); !rho.empty()) solution.rho = rho;
     const Mesh mesh(solution.nodes);
     disc = std::make_unique<Discretisation>(*problem, mesh, data);
     disc->SetConstants(constants);

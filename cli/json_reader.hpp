@@ -164,4 +164,18 @@ inline Json ReadJsonFile(const std::filesystem::path& path) {
   return JsonParser(buffer.str(), path.string()).Parse();
 }
 
+// The boundary parameters of a summary.json ("parameters": {name: value}) in the order of
+// `names`; empty unless every name has a number (a partial set would mix two solutions).
+inline std::vector<double> ParametersFromSummary(const Json& summary, const std::vector<std::string>& names) {
+  const Json* params = summary.Find("parameters");
+  if (!params || params->type != Json::Type::kObject) return {};
+  std::vector<double> rho(names.size());
+  for (size_t k = 0; k < names.size(); ++k) {
+    const Json* value = params->Find(names[k]);
+    if (!value || value->type != Json::Type::kNumber) return {};
+    rho[k] = value->number;
+  }
+  return rho;
+}
+
 }  // namespace costate::cli

@@ -18,6 +18,7 @@
 #include "costate/newton/continuation.hpp"
 #include "costate/newton/newton_solver.hpp"
 #include "costate/symbolic/generator.hpp"
+#include "json_reader.hpp"
 #include "json_writer.hpp"
 
 namespace costate::cli {
@@ -290,6 +291,18 @@ int Solve(const std::vector<std::string>& raw_args) {
       if (!fs::exists(args.guess)) throw InputError("guess file " + args.guess + " does not exist");
       std::vector<std::string> notes;
       Solution previous = Solution::ReadCsv(args.guess, disc->GetProblem(), &notes);
+      // The boundary parameters are not columns of the CSV: take them from the summary.json
+      // written beside it by the same model, so a converged solution restarts converged.
+      const fs::path summary_path = fs::path(args.guess).parent_path() / "summary.json";
+      if (disc->GetProblem().NumParams() > 0 && fs::exists(summary_path)) {
+        const Json summary = ReadJsonFile(summary_path);
+        const Json* model = summary.Find("model");
+        const Json* name = model ? model->Find("name") : nullptr;
+        if (name && name->type == Json::Type::kString && name->string == disc->GetProblem().Name()) {
+          previous.rho = ParametersFromSummary(summary, disc->GetProblem().ParamNames());
+          if (!previous.rho.empty()) notes.push_back("boundary parameters from " + summary_path.string());
+        }
+      }
       z = disc->UnknownsFrom(previous, &notes);
       if (!args.quiet)
         for (const auto& note : notes) std::cout << "guess: " << note << "\n";
@@ -373,7 +386,7 @@ int Solve(const std::vector<std::string>& raw_args) {
     message = last.message;
   }
   const double solve_seconds = std::chrono::duration<double>(Clock::now() - solve_start).count();
-  log << (converged ? "converged: " : "NOT converged: ") << message << "\n";
+  log << (converged ? "converged" : "NOT converged") << (message.empty() ? "" : ": " + message) << "\n";
   log.flush();
 
   // ---- results: always written, also for a failed solve (the last iterate) ----

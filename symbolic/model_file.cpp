@@ -685,6 +685,18 @@ Ocp ParseModel(const std::string& path) {
       if (depends_on_any(a, ocp.u) >= 0)
         reader.Fail(residual_nodes[i], "the coefficient of der(" + ocp.state_names[j] + ") in residual '" +
                                            residual_names[i] + "' depends on a control: A may depend on the states only");
+      // The discretisation carries A(x)^T lambda from node to node (method.md section 3); an A that
+      // also varies with z would need the explicit rate d(A^T lambda)/dz in the costate equation.
+      std::vector<GiNaC::realsymbol> z_and_data(ocp.d);
+      z_and_data.insert(z_and_data.end(), ocp.dd.begin(), ocp.dd.end());
+      z_and_data.push_back(expander.z_original);
+      if (const int q = depends_on_any(a, z_and_data); q >= 0)
+        reader.Fail(residual_nodes[i], "the coefficient of der(" + ocp.state_names[j] + ") in residual '" +
+                                           residual_names[i] + "' depends on " +
+                                           (q == static_cast<int>(z_and_data.size()) - 1
+                                                ? "the independent variable '" + ocp.independent + "'"
+                                                : "data function '" + ocp.data_names[q % ocp.d.size()] + "'") +
+                                           ": A may depend on the states only (divide the residual by that factor)");
       ocp.A(i, j) = a;
       if (!a.is_zero()) any = column_used[j] = true;
     }

@@ -77,6 +77,13 @@ struct Discretisation::Workspace {
   Eigen::FullPivLU<Eigen::MatrixXd> lu;
   costate_point point{};
   double zbar = 0.0, h = 0.0;
+  // The momentum form of a state-dependent A (method.md section 3): A and W = d(A^T lambda)/dx at
+  // the two nodes (0, 1) and at the midpoint (Abar, Wt, with the midpoint costate lambda~), the
+  // node momenta P = A^T lambda, the LU of Abar, and the plugin outputs they are read from.
+  Eigen::MatrixXd A0, A1, Abar, W0, W1, Wt;
+  Eigen::VectorXd P0, P1;
+  Eigen::PartialPivLU<Eigen::MatrixXd> lu_abar;
+  std::vector<double> a_out, w_out, sxx_out;
 };
 
 Discretisation::Discretisation(Problem problem, Mesh mesh, DataTables data, DiscretisationOptions options)
@@ -129,6 +136,18 @@ Discretisation::Discretisation(Problem problem, Mesh mesh, DataTables data, Disc
   ws.G.resize(m_, m_);
   ws.B.resize(m_, ny_);
   ws.dudy.resize(m_, ny_);
+  momentum_form_ = problem_.Model().W.nnz > 0;
+  if (momentum_form_) {
+    ws.A0.resize(n_, n_);
+    ws.A1.resize(n_, n_);
+    ws.Abar.resize(n_, n_);
+    ws.W0.resize(n_, n_);
+    ws.W1.resize(n_, n_);
+    ws.Wt.resize(n_, n_);
+    ws.a_out.resize(problem_.Pattern(Block::kA).nnz());
+    ws.w_out.resize(problem_.Model().W.nnz);
+    ws.sxx_out.resize(problem_.Model().S_xx.nnz);
+  }
   BuildPattern();
   ws.block_m.resize(nnz_block_);
   ws.block_d.resize(nnz_block_);
@@ -211,6 +230,58 @@ void Discretisation::BuildPattern() {
     }
     for (int e = 0; e < pdndu.nnz(); ++e)
       for (int j : dudy_cols[pdndu.col[e]]) add(pdndu.row[e], j);
+  }
+
+  if (momentum_form_) {
+    // The momentum form couples more (MomentumJacobian): mark a superset of its structure.
+    // D = dR/d(xbar, lambda~): dn/dy, dn/du du/dy, d(A delta_x)/dx in the state rows and, in
+    // the costate rows, S_xx and the transpose of d(A delta_x)/dx.
+    const int n = n_;
+    const costate_pattern& pw = problem_.Model().W;
+    const costate_pattern& psxx = problem_.Model().S_xx;
+    const BlockPattern& pa = problem_.Pattern(Block::kA);
+    std::vector<char> D(static_cast<size_t>(ny_) * ny_, 0), A(static_cast<size_t>(n) * n, 0), W(A);
+    auto at = [](std::vector<char>& v, int rows, int r, int c) -> char& { return v[static_cast<size_t>(c) * rows + r]; };
+    for (int e = 0; e < pdndy.nnz(); ++e) at(D, ny_, pdndy.row[e], pdndy.col[e]) = 1;
+    for (int e = 0; e < pdndu.nnz(); ++e)
+      for (int j : dudy_cols[pdndu.col[e]]) at(D, ny_, pdndu.row[e], j) = 1;
+    for (int e = 0; e < pdmv.nnz(); ++e) {
+      if (pdmv.row[e] < n) continue;
+      at(D, ny_, pdmv.row[e], pdmv.col[e]) = 1;
+      if (pdmv.col[e] < n) at(D, ny_, pdmv.col[e], pdmv.row[e]) = 1;  // costate row col, lambda column row - n + n
+    }
+    for (int e = 0; e < psxx.nnz; ++e) at(D, ny_, psxx.row[e], psxx.col[e]) = 1;
+    for (int e = 0; e < pa.nnz(); ++e) at(A, n, pa.row[e], pa.col[e]) = 1;
+    for (int e = 0; e < pw.nnz; ++e) at(W, n, pw.row[e], pw.col[e]) = 1;
+    // Abar^{-T}(i, j) can be non-zero only when row i and column j of A are connected in its
+    // bipartite graph (the argument made for du/dy above).
+    std::vector<int> parent(2 * n);
+    std::iota(parent.begin(), parent.end(), 0);
+    auto find = [&](int a) {
+      while (parent[a] != a) a = parent[a] = parent[parent[a]];
+      return a;
+    };
+    for (int e = 0; e < pa.nnz(); ++e) parent[find(pa.row[e])] = find(n + pa.col[e]);
+    // Q = D_lambda Abar^{-T} (2n x n).
+    std::vector<char> Q(static_cast<size_t>(ny_) * n, 0);
+    for (int r = 0; r < ny_; ++r)
+      for (int i = 0; i < n; ++i) {
+        if (!at(D, ny_, r, n + i)) continue;
+        for (int j = 0; j < n; ++j)
+          if (find(i) == find(n + j)) at(Q, ny_, r, j) = 1;
+      }
+    for (int r = 0; r < ny_; ++r) {
+      for (int j = 0; j < n; ++j) {  // x columns: D_x, d/d delta_x (A; W^T), Q W, W / h
+        bool nz = at(D, ny_, r, j) || (r >= n ? at(A, n, r - n, j) : at(W, n, j, r)) || (r < n && at(W, n, r, j));
+        for (int l = 0; l < n && !nz; ++l) nz = at(Q, ny_, r, l) && at(W, n, l, j);
+        if (nz) add(r, j);
+      }
+      for (int i = 0; i < n; ++i) {  // lambda columns: Q A^T, A^T / h
+        bool nz = r < n && at(A, n, i, r);
+        for (int l = 0; l < n && !nz; ++l) nz = at(Q, ny_, r, l) && at(A, n, i, l);
+        if (nz) add(r, n + i);
+      }
+    }
   }
 
   nnz_block_ = 0;
@@ -582,8 +653,144 @@ EvalStatus Discretisation::PrepareInterval(int k, const double* z, Workspace& ws
   p.d = d_mid_.data() + static_cast<size_t>(k) * nd_;
   p.dd = dd_mid_.data() + static_cast<size_t>(k) * nd_;
   p.v = nullptr;
+  if (momentum_form_) {
+    EvalStatus st = MomentumMidpoint(k, y0, y1, ws);
+    if (!st.ok()) return st;
+  }
   if (m_ == 0) return {};
   return SolveControls(k, ws);
+}
+
+// The momentum form of the costate rows when A depends on the states (method.md section 3).
+// With the node momenta P_k = A(x_k)^T lambda_k, the midpoint costate
+//     lambda~ = A(xbar)^{-T} (P_k + P_{k+1}) / 2   and   Wt = W(xbar, lambda~),
+// the costate rows of interval k are
+//     Wt^T delta_x + grad_x H(xbar, lambda~, u) - (P_{k+1} - P_k) / h = 0,
+// consistent with T x' - A^T lambda' + grad_x H = 0 because (A^T lambda)' = A^T lambda' + W x' and
+// T = W^T - W. This is the midpoint rule of the explicit form x' = -A^{-1} b in its own costates
+// -A^T lambda, so it is the exact discrete adjoint of the direct midpoint transcription
+// (adapters/ipopt); M(ybar) delta + n(ybar) differs from it by O(h^2) terms that grow with dA/dx
+// (a stiff constraint penalty alpha drove the pendulum in natural coordinates to another optimum).
+// Residual and objective keep their form M(y~) delta~ + n(y~, u) with y~ = (xbar, lambda~) and the
+// costate part of delta~ = A(xbar)^{-T} ((P_{k+1} - P_k) / h - Wt delta_x): then
+// T delta_x - A(xbar)^T delta~_lambda = Wt^T delta_x - (P_{k+1} - P_k) / h.
+EvalStatus Discretisation::MomentumMidpoint(int k, const double* y0, const double* y1, Workspace& ws) {
+  const costate_model& model = problem_.Model();
+  const BlockPattern& pa = problem_.Pattern(Block::kA);
+  const costate_pattern& pw = model.W;
+  const std::vector<std::string>& eq = problem_.EquationNames();
+  auto evaluate = [&](costate_point_fn fn, const char* fn_name, const costate_point& p, const int32_t* row,
+                      const int32_t* col, std::vector<double>& out, Eigen::MatrixXd* dense,
+                      const std::string& where) -> EvalStatus {
+    const int nnz = static_cast<int>(out.size());
+    EvalStatus st = CheckOutput(
+        fn(&p, out.data()), out.data(), nnz, fn_name,
+        // A's rows are the dynamics equations, W's the costate equations (W_jk = d(A^T lambda)_j/dx_k).
+        [&](int e) { return std::make_pair("equation '" + eq[(fn == model.eval_A ? n_ : 0) + row[e]] + "'", std::string(fn_name)); },
+        [&] { return where; });
+    if (!st.ok()) return st;
+    dense->setZero();
+    for (int e = 0; e < nnz; ++e) (*dense)(row[e], col[e]) = out[e];
+    return {};
+  };
+  const double* ends[2] = {y0, y1};
+  Eigen::MatrixXd* node_a[2] = {&ws.A0, &ws.A1};
+  Eigen::MatrixXd* node_w[2] = {&ws.W0, &ws.W1};
+  Eigen::VectorXd* node_p[2] = {&ws.P0, &ws.P1};
+  for (int side = 0; side < 2; ++side) {
+    const int node = k + side;
+    const std::string where = " at node " + std::to_string(node) + " (" + PointLabel(mesh_.Node(node)) + ")";
+    costate_point q{};
+    q.z = mesh_.Node(node);
+    q.y = ends[side];
+    q.u = ws.zeros_u.data();
+    q.c = constants_.data();
+    q.d = d_node_.data() + static_cast<size_t>(node) * nd_;
+    q.dd = dd_node_.data() + static_cast<size_t>(node) * nd_;
+    EvalStatus st = evaluate(model.eval_A, "eval_A", q, pa.row.data(), pa.col.data(), ws.a_out, node_a[side], where);
+    if (st.ok()) st = evaluate(model.eval_W, "eval_W", q, pw.row, pw.col, ws.w_out, node_w[side], where);
+    if (!st.ok()) return st;
+    *node_p[side] = node_a[side]->transpose() * Eigen::Map<const Eigen::VectorXd>(ends[side] + n_, n_);
+  }
+  const std::string where = " on interval " + std::to_string(k) + " (" + PointLabel(ws.zbar) + ")";
+  EvalStatus st = evaluate(model.eval_A, "eval_A", ws.point, pa.row.data(), pa.col.data(), ws.a_out, &ws.Abar, where);
+  if (!st.ok()) return st;
+  ws.lu_abar.compute(ws.Abar);
+  if (!(ws.lu_abar.rcond() > 1e-14))
+    return Failure(COSTATE_NONFINITE, "the mass matrix A is singular" + where + " (reciprocal condition " +
+                                          Num(ws.lu_abar.rcond()) + ")");
+  Eigen::Map<Eigen::VectorXd> lambda_mid(ws.ybar.data() + n_, n_);
+  lambda_mid = ws.lu_abar.transpose().solve(0.5 * (ws.P0 + ws.P1));
+  st = evaluate(model.eval_W, "eval_W", ws.point, pw.row, pw.col, ws.w_out, &ws.Wt, where);
+  if (!st.ok()) return st;
+  const Eigen::Map<const Eigen::VectorXd> delta_x(ws.delta.data(), n_);
+  Eigen::Map<Eigen::VectorXd>(ws.delta.data() + n_, n_) =
+      ws.lu_abar.transpose().solve((ws.P1 - ws.P0) / ws.h - ws.Wt * delta_x);
+  return {};
+}
+
+// The Jacobian of the momentum form (MomentumMidpoint) on interval k, after PrepareInterval and
+// the plugin blocks of Jacobian (dmv with v = delta~, dndy, dndu, du/dy) at y~. R depends on the
+// unknowns through xbar, lambda~, delta_x and P_k, P_{k+1}:
+//   dlambda~ = Abar^{-T} (dPbar - Wt dxbar),   dP_k = W_k dx_k + A_k^T dlambda_k.
+EvalStatus Discretisation::MomentumJacobian(int k, double* values, Workspace& ws) {
+  const costate_model& model = problem_.Model();
+  const int n = n_;
+  const BlockPattern& pdmv = problem_.Pattern(Block::kDMvDy);
+  const BlockPattern& pdndy = problem_.Pattern(Block::kDnDy);
+  const BlockPattern& pdndu = problem_.Pattern(Block::kDnDu);
+  const costate_pattern& psxx = model.S_xx;
+  auto where = [&] { return " on interval " + std::to_string(k) + " (" + PointLabel(ws.zbar) + ")"; };
+  costate_point& p = ws.point;
+  p.v = ws.delta.data();
+  const int rc = model.eval_S_xx(&p, ws.sxx_out.data());
+  p.v = nullptr;
+  EvalStatus st = CheckOutput(
+      rc, ws.sxx_out.data(), psxx.nnz, "eval_S_xx",
+      [&](int e) { return std::make_pair("costate row '" + problem_.EquationNames()[psxx.row[e]] + "'", std::string("eval_S_xx")); },
+      where);
+  if (!st.ok()) return st;
+
+  // D = dR/d(xbar, lambda~) at fixed delta_x and P.
+  Eigen::MatrixXd D = Eigen::MatrixXd::Zero(ny_, ny_);
+  for (int e = 0; e < pdndy.nnz(); ++e) D(pdndy.row[e], pdndy.col[e]) += ws.dndy[e];
+  for (int e = 0; e < pdndu.nnz() && m_ > 0; ++e)
+    for (int j = 0; j < ny_; ++j) D(pdndu.row[e], j) += ws.dndu[e] * ws.dudy(pdndu.col[e], j);
+  for (int e = 0; e < pdmv.nnz(); ++e) {
+    const int r = pdmv.row[e], c = pdmv.col[e];
+    if (r < n) continue;  // the costate rows of M delta are replaced (MomentumMidpoint)
+    D(r, c) += ws.dmv[e];                  // d(A(x) delta_x)/dx in the state rows
+    if (c < n) D(c, r) += ws.dmv[e];       // d(Wt^T delta_x)/dlambda~ = its transpose
+  }
+  for (int e = 0; e < psxx.nnz; ++e) D(psxx.row[e], psxx.col[e]) += ws.sxx_out[e];  // d(Wt^T delta_x)/dxbar
+  // d/d delta_x: Abar in the state rows, Wt^T in the costate rows.
+  Eigen::MatrixXd Ddelta(ny_, n);
+  Ddelta.topRows(n) = ws.Wt.transpose();
+  Ddelta.bottomRows(n) = ws.Abar;
+  // Q = D_lambda Abar^{-T}, through Q^T = Abar^{-1} D_lambda^T.
+  const Eigen::MatrixXd Q = ws.lu_abar.solve(D.rightCols(n).transpose()).transpose();
+  const double inv_h = 1.0 / ws.h;
+  Eigen::MatrixXd left(ny_, ny_), right(ny_, ny_);
+  left.leftCols(n) = 0.5 * D.leftCols(n) - inv_h * Ddelta + 0.5 * Q * (ws.W0 - ws.Wt);
+  left.rightCols(n) = 0.5 * Q * ws.A0.transpose();
+  right.leftCols(n) = 0.5 * D.leftCols(n) + inv_h * Ddelta + 0.5 * Q * (ws.W1 - ws.Wt);
+  right.rightCols(n) = 0.5 * Q * ws.A1.transpose();
+  left.topLeftCorner(n, n) += inv_h * ws.W0;
+  left.topRightCorner(n, n) += inv_h * ws.A0.transpose();
+  right.topLeftCorner(n, n) -= inv_h * ws.W1;
+  right.topRightCorner(n, n) -= inv_h * ws.A1.transpose();
+
+  const int* left_global = left_to_global_.data() + static_cast<size_t>(k) * nnz_block_;
+  const int* right_global = right_to_global_.data() + static_cast<size_t>(k) * nnz_block_;
+  for (int q = 0; q < nnz_block_; ++q) {
+    const double a = left(block_row_[q], block_col_[q]), b = right(block_row_[q], block_col_[q]);
+    if (!std::isfinite(a) || !std::isfinite(b))
+      return Failure(COSTATE_NONFINITE, "non-finite value in equation '" + problem_.EquationNames()[block_row_[q]] + "'" +
+                                            where() + " (Jacobian, d/d " + YName(problem_, block_col_[q]) + ")");
+    values[left_global[q]] = a;
+    values[right_global[q]] = b;
+  }
+  return {};
 }
 
 EvalStatus Discretisation::Residual(const double* z, double* f) {
@@ -690,8 +897,16 @@ EvalStatus Discretisation::Jacobian(const double* z, double* values) {
         return Failure(COSTATE_NONFINITE, "singular dg/du in the control equations" + where() +
                                               ": the controls are not locally unique functions of y");
       ws.dudy = -ws.lu.solve(ws.B);
+      if (momentum_form_) {
+        if (!(st = MomentumJacobian(k, values, ws)).ok()) return st;
+        continue;
+      }
       const double* dudy = ws.dudy.data();
       for (size_t q = 0; q < prod_pos_.size(); ++q) ws.block_d[prod_pos_[q]] += ws.dndu[prod_entry_[q]] * dudy[prod_dudy_[q]];
+    }
+    if (momentum_form_) {
+      if (!(st = MomentumJacobian(k, values, ws)).ok()) return st;
+      continue;
     }
     for (size_t e = 0; e < dmv_to_block_.size(); ++e) ws.block_d[dmv_to_block_[e]] += ws.dmv[e];
     for (size_t e = 0; e < dndy_to_block_.size(); ++e) ws.block_d[dndy_to_block_[e]] += ws.dndy[e];
@@ -825,6 +1040,18 @@ std::vector<double> Discretisation::UnknownsFrom(const Solution& solution, std::
     }
   }
   return z;
+}
+
+EvalStatus Discretisation::MidpointCostates(const double* z, std::vector<double>* lambda) {
+  const int intervals = mesh_.Intervals();
+  lambda->assign(static_cast<size_t>(intervals) * n_, 0.0);
+  Workspace& ws = *ws_;
+  for (int k = 0; k < intervals; ++k) {
+    EvalStatus st = PrepareInterval(k, z, ws);
+    if (!st.ok()) return st;
+    std::copy(ws.ybar.begin() + n_, ws.ybar.end(), lambda->begin() + static_cast<size_t>(k) * n_);
+  }
+  return {};
 }
 
 EvalStatus Discretisation::Controls(const double* z, std::vector<double>* u) {

@@ -92,6 +92,36 @@ TEST_CASE("solve: converged run writes solution, midpoints, summary and log (exi
   }
 }
 
+TEST_CASE("solve --guess takes the boundary parameters from the summary.json beside the CSV", "[cli]") {
+  // The free final value p of x has the guess 0.3; the optimum is elsewhere. A restart from the
+  // written solution must start converged: the CSV has the states, summary.json the parameter.
+  const std::string model = WriteModel("named_parameter", R"(name: named_parameter
+independent: t
+domain: [0, 1]
+states: [x]
+controls: [u]
+dynamics:
+  ode: {x: u}
+cost: {lagrange: (x^2 + u^2)/2, final: 2*(x - 2)^2}
+boundary:
+  parameters: {p: 0.3}
+  initial: {x: 1}
+  final: {x: p}
+mesh: {intervals: 50}
+)");
+  fs::remove_all(Out("named_parameter"));
+  fs::remove_all(Out("named_parameter_again"));
+  Run first = Costate("solve " + model + " -o " + Out("named_parameter") + " --quiet");
+  INFO(first.output);
+  REQUIRE(first.code == 0);
+  Run again = Costate("solve " + model + " --guess " + Out("named_parameter") + "/solution.csv -o " + Out("named_parameter_again"));
+  INFO(again.output);
+  REQUIRE(again.code == 0);
+  CHECK(again.output.find("guess: boundary parameters from " + Out("named_parameter") + "/summary.json") != std::string::npos);
+  // Converged at the first correction: one Jacobian, the correction already below the tolerance.
+  CHECK(again.output.find("Newton: Converged after 1 iterations (1 Jacobians") != std::string::npos);
+}
+
 TEST_CASE("solve --verify shooting and direct run both checks on the written files (exit 0)", "[cli]") {
   fs::remove_all(Out("verified"));
   Run r = Costate("solve " + Example("hager") + " -o " + Out("verified") + " --quiet --verify shooting --verify direct");

@@ -183,3 +183,66 @@ TEST_CASE("periodic problem at b = 1e-3 by continuation from b = 1e-2: J* = -0.1
   }
   CHECK(Extrapolate(objective[0], objective[1]) == Approx(-0.1855522139).epsilon(1e-6));
 }
+
+TEST_CASE("the pendulum in natural coordinates reaches the optimum of the minimal coordinate", "[example]") {
+  // pendulum_natural.yaml (x1, y1, vx, vy, the rod by a penalty, alpha = 1e4 here) against
+  // pendulum_theta.yaml on the same meshes. The natural model starts from the theta optimum mapped
+  // point by point: x1 = L sin(theta), y1 = L cos(theta), v = L omega t with t = (cos, -sin)(theta);
+  // its momenta P = A^T lambda are tangential, P_pos = lambda_theta t / L and P_vel = m L lambda_omega t,
+  // and A t = m t, so lambda_pos = lambda_theta t / L and lambda_vel = L lambda_omega t.
+  costate::Problem theta_problem = LoadExample("pendulum_theta");
+  costate::Problem natural_problem = LoadExample("pendulum_natural");
+  const double L = 1.0;
+  double j_theta[2], j_natural[2], angle_error = 0.0, radius_error = 0.0;
+  int k = 0;
+  for (int intervals : {800, 1600}) {
+    const costate::Mesh mesh = costate::Mesh::Uniform(intervals, 0.0, 3.0);
+    costate::Discretisation theta(theta_problem, mesh);
+    std::vector<double> zt = theta.InitialGuess();
+    REQUIRE(costate::SolveNewton({}, theta, &zt).Converged());
+    std::vector<double> tau;
+    REQUIRE(theta.Controls(zt.data(), &tau).ok());
+
+    costate::Discretisation natural(natural_problem, mesh);
+    natural.SetConstant("alpha", 1e4);
+    std::vector<double> zn(natural.Size(), 0.0);
+    for (int node = 0; node <= intervals; ++node) {
+      const double* y = zt.data() + theta.NodeOffset(node);  // theta, omega, lambda_theta, lambda_omega
+      const double c = std::cos(y[0]), s = std::sin(y[0]);
+      const double values[8] = {L * s, L * c, L * y[1] * c, -L * y[1] * s,
+                                y[2] * c / L, -y[2] * s / L, L * y[3] * c, -L * y[3] * s};
+      std::copy(values, values + 8, zn.begin() + natural.NodeOffset(node));
+    }
+    const double theta_final = zt[theta.NodeOffset(intervals)];
+    const double rho[3] = {theta_final, L, 0.0};  // theta_f, r_f, rdot_f
+    REQUIRE(natural_problem.ParamNames() == std::vector<std::string>{"theta_f", "r_f", "rdot_f"});
+    std::copy(rho, rho + 3, zn.begin() + natural.ParamOffset());
+    natural.SetControlWarmStart(tau);
+    costate::NewtonSummary sn = costate::SolveNewton({}, natural, &zn);
+    INFO(sn.FullReport());
+    REQUIRE(sn.Converged());
+    CHECK(sn.iterations <= 10);
+
+    costate::ObjectiveValue ot, on;
+    REQUIRE(theta.Objective(zt.data(), &ot).ok());
+    REQUIRE(natural.Objective(zn.data(), &on).ok());
+    j_theta[k] = ot.total;
+    j_natural[k] = on.total;
+    ++k;
+    angle_error = radius_error = 0.0;
+    for (int node = 0; node <= intervals; ++node) {
+      const double* yn = zn.data() + natural.NodeOffset(node);
+      angle_error = std::max(angle_error, std::fabs(std::atan2(yn[0], yn[1]) - zt[theta.NodeOffset(node)]));
+      radius_error = std::max(radius_error, std::fabs(std::hypot(yn[0], yn[1]) - L));
+    }
+  }
+  const double theta_limit = Extrapolate(j_theta[0], j_theta[1]);
+  const double natural_limit = Extrapolate(j_natural[0], j_natural[1]);
+  CAPTURE(j_theta[0], j_theta[1], j_natural[0], j_natural[1], theta_limit, natural_limit, angle_error, radius_error);
+  CHECK(theta_limit == Approx(4.78351876).epsilon(1e-6));  // the reference of pendulum_theta.yaml
+  // The penalty's bias at alpha = 1e4 is about 1e-4 (it falls as 1/alpha: 9.4e-4 at 1e3).
+  CHECK(std::fabs(natural_limit - theta_limit) / theta_limit < 5e-5);
+  CHECK(angle_error < 1e-3);   // rad, on 1600 intervals
+  CHECK(radius_error < 1e-4);  // the rod's compliance at alpha = 1e4
+}
+

@@ -226,7 +226,7 @@ namespace {
 struct GapRow {
   int intervals = 0;
   double direct = 0, indirect = 0, gap = 0;
-  double midpoint_identity = 0;  // |mu_k / h_k - (lambda_k + lambda_{k+1}) / 2|, relative
+  double midpoint_identity = 0;  // |mu_k / h_k - the indirect midpoint costate|, relative
   double recovered = 0;          // nodal costates, CostateRecovery::kMidpointAverage, relative
   double interpolated = 0;       // nodal costates, CostateRecovery::kInterpolation, relative
   double states = 0;             // max |x_direct - x_indirect|
@@ -266,7 +266,7 @@ GapRow CompareOn(const costate::Problem& problem, int intervals, bool indirect_f
 }
 
 void PrintHeader() {
-  std::printf("%-16s %5s %17s %17s %10s %9s %9s %9s %9s %6s\n", "model", "N", "J direct", "J indirect", "gap", "mu/h-lbar",
+  std::printf("%-16s %5s %17s %17s %10s %9s %9s %9s %9s %6s\n", "model", "N", "J direct", "J indirect", "gap", "mu/h-lmid",
               "lambda", "interp", "states", "ratio");
 }
 void PrintRow(const char* name, const GapRow& r, double ratio) {
@@ -276,17 +276,20 @@ void PrintRow(const char* name, const GapRow& r, double ratio) {
 
 }  // namespace
 
-TEST_CASE("constant A: direct and indirect are the same scheme and the multipliers are the averaged costates", "[adapter]") {
+TEST_CASE("direct and indirect are one scheme, for constant and for state-dependent A", "[adapter]") {
   // The midpoint rule is symplectic: the NLP's KKT system is the indirect scheme with
-  // mu_k / h_k = (lambda_k + lambda_{k+1}) / 2, so on one mesh the objectives agree to the solvers'
-  // tolerances (far inside the O(h^2) discretisation error) and the costates are recovered
-  // exactly; interpolating mu_k / h_k to the nodes instead is second order (ratio 4).
+  // mu_k / h_k = its midpoint costate ((lambda_k + lambda_{k+1}) / 2 for constant A; for a
+  // state-dependent A, as the double pendulum's m2 l1 l2 cos(th1 - th2), the momentum form's
+  // A(xbar)^{-T} (P_k + P_{k+1}) / 2 with P = A^T lambda). So on one mesh the objectives agree to
+  // the solvers' tolerances (far inside the O(h^2) discretisation error) and the costates are
+  // recovered exactly; interpolating mu_k / h_k to the nodes instead is second order (ratio 4).
   struct Case {
     const char* name;
     int intervals;
   };
   const Case cases[] = {{"dadebo", 20},     {"hager", 20},           {"lqr_scalar", 20},
-                        {"oscillator", 80}, {"brachistochrone", 20}, {"pendulum_theta", 60}};
+                        {"oscillator", 80}, {"brachistochrone", 20}, {"pendulum_theta", 60},
+                        {"double_pendulum", 150}};
   PrintHeader();
   for (const Case& c : cases) {
     INFO(c.name);
@@ -305,30 +308,6 @@ TEST_CASE("constant A: direct and indirect are the same scheme and the multiplie
     }
     CHECK(ratio == Approx(4.0).margin(0.5));
   }
-}
-
-TEST_CASE("state-dependent A: costates and states differ by O(h^2) and the objectives by O(h^4) with direct below", "[adapter]") {
-  // The double pendulum in minimal coordinates: A(x) has m2 l1 l2 cos(th1 - th2), so the direct
-  // scheme (A(xbar) weighted by the midpoint multiplier) is not the indirect one. The state
-  // equations are the same: the indirect (x, u) is feasible for the NLP, O(h^2) from its optimum,
-  // where the objective is stationary, so 0 <= J_indirect - J_direct = O(h^4).
-  costate::Problem problem = LoadExample("double_pendulum");
-  PrintHeader();
-  const GapRow coarse = CompareOn(problem, 150), fine = CompareOn(problem, 300);
-  PrintRow("double_pendulum", coarse, NAN);
-  PrintRow("double_pendulum", fine, coarse.gap / fine.gap);
-  std::printf("%-16s ratios: gap %.2f, costates %.2f, interpolated costates %.2f, states %.2f\n", "double_pendulum",
-              coarse.gap / fine.gap, coarse.recovered / fine.recovered, coarse.interpolated / fine.interpolated,
-              coarse.states / fine.states);
-  INFO("gap " << coarse.gap << " -> " << fine.gap << ", costates " << coarse.recovered << " -> " << fine.recovered);
-  for (const GapRow* r : {&coarse, &fine}) {
-    CHECK(r->gap < 0.0);  // the direct optimum is below every feasible point, the indirect one included
-    CHECK(std::fabs(r->gap) < 1e-6 * std::fabs(r->indirect));
-  }
-  CHECK(coarse.gap / fine.gap == Approx(16.0).margin(3.0));
-  CHECK(coarse.recovered / fine.recovered == Approx(4.0).margin(0.6));
-  CHECK(coarse.states / fine.states == Approx(4.0).margin(0.6));
-  CHECK(coarse.interpolated / fine.interpolated == Approx(4.0).margin(0.6));
 }
 
 TEST_CASE("Ipopt failures: an iteration limit of 1 keeps Ipopt's name and ma97 is rejected before Ipopt runs", "[adapter]") {

@@ -296,6 +296,36 @@ TEST_CASE("row scaling leaves the residual-measured variant invariant too", "[ne
   }
 }
 
+TEST_CASE("corrections that stagnate at the round-off level end converged, and say so", "[newton]") {
+  // f = z - 1 plus a deterministic "rounding noise" of 1e-10 that the Jacobian does not see: near
+  // the root every correction is noise of that size, ten times the tolerance, and no damping
+  // passes the monotonicity test reliably.
+  DenseSystem noisy(
+      1,
+      [](const double* z, double* f) {
+        f[0] = z[0] - 1.0 + 1e-10 * std::sin(1e13 * z[0]);
+        return EvalStatus{};
+      },
+      [](const double*, double* j) { j[0] = 1.0; });
+  NewtonOptions options;
+  options.tolerance = 1e-11;
+  std::vector<double> z = {3.0};
+  NewtonSummary summary = costate::SolveNewton(options, noisy, &z);
+  INFO(summary.FullReport());
+  REQUIRE(summary.Converged());
+  CHECK(summary.message.find("stagnates at the round-off level (tolerance 1e-11, accepted below 100 times it)") !=
+        std::string::npos);
+  CHECK(std::fabs(z[0] - 1.0) < 1e-9);
+
+  SECTION("roundoff_factor = 0 refuses such an end") {
+    options.roundoff_factor = 0.0;
+    z = {3.0};
+    NewtonSummary strict = costate::SolveNewton(options, noisy, &z);
+    INFO(strict.FullReport());
+    CHECK_FALSE(strict.Converged());
+  }
+}
+
 TEST_CASE("a system without a root fails with DampingTooSmall or IterationLimit", "[newton]") {
   DenseSystem no_root(
       1,

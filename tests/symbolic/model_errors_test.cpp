@@ -116,6 +116,16 @@ TEST_CASE("error: the coefficient of der() depends on a control", "[symbolic]") 
                     "A may depend on the states only");
 }
 
+TEST_CASE("error: the coefficient of der() depends on the independent variable or on data", "[symbolic]") {
+  CHECK_MODEL_ERROR(kHead + "dynamics:\n  implicit:\n    - (1 + t)*der(x) - u\n" + kCost,
+                    "7:7: error: the coefficient of der(x) in residual 'dynamics 1 (line 7)' depends on the independent "
+                    "variable 't': A may depend on the states only (divide the residual by that factor)");
+  CHECK_MODEL_ERROR("name: m\ndomain: [0, 1]\ndata: [kappa]\nstates: [x]\ncontrols: [u]\ndynamics:\n  implicit:\n"
+                    "    - (2 + kappa(t))*der(x) - u\n" + kCost,
+                    "8:7: error: the coefficient of der(x) in residual 'dynamics 1 (line 8)' depends on data function "
+                    "'kappa': A may depend on the states only (divide the residual by that factor)");
+}
+
 TEST_CASE("error: duplicate name", "[symbolic]") {
   CHECK_MODEL_ERROR("name: m\ndomain: [0, 1]\nconstants: {x: 1}\nstates: [x]\ncontrols: [u]\n" + kOde + kCost,
                     "4:10: error: duplicate name 'x': already declared as a constant on line 3");

@@ -995,7 +995,7 @@ EvalStatus DirectTranscription::EndCostates(const double* w, const double* mu, d
   // KKT in x_0 and x_N (the boundary rows are x_0 - L_i(rho), x_N - L_f(rho), multipliers nu_0,
   // nu_N), with the half interval next to each end written as the indirect scheme's half step:
   //   A(x_0)^T lambda_0 = grad q_i(x_0) + nu_0,     A(x_N)^T lambda_N = -(grad q_f(x_N) + nu_N),
-  // exact for the indirect midpoint scheme when A is constant, O(h^2) otherwise.
+  // exact for the indirect midpoint scheme (whose momentum form carries A^T lambda to the ends).
   const int N = mesh_.Intervals();
   std::vector<double> g0(n_), gN(n_);
   EvalStatus st = EndpointGradient(w, g0.data(), gN.data());
@@ -1006,25 +1006,38 @@ EvalStatus DirectTranscription::EndCostates(const double* w, const double* mu, d
     lambda0[i] = g0[i] + nu0[i];
     lambdaN[i] = -(gN[i] + nuN[i]);
   }
+  const int ends[2] = {0, N};
+  for (int end = 0; end < 2; ++end) {
+    std::vector<double> a;
+    st = MassMatrixAtNode(w, ends[end], &a);
+    if (!st.ok()) return st;
+    if (!SolveTransposed(n_, a, end == 0 ? lambda0 : lambdaN))
+      return Failure(COSTATE_NONFINITE, "the mass matrix A is singular at " + PointLabel(mesh_.Node(ends[end])));
+  }
+  return {};
+}
+
+// A at node k (or, with midpoint, at xbar_k and the midpoint of interval k), dense column-major.
+EvalStatus DirectTranscription::MassMatrixAtNode(const double* w, int k, std::vector<double>* a) {
+  return MassMatrixAt(w, k, false, a);
+}
+
+EvalStatus DirectTranscription::MassMatrixAt(const double* w, int k, bool midpoint, std::vector<double>* a) {
   const BlockPattern& pa = problem_.Pattern(Block::kA);
   std::vector<double> av(pa.nnz()), y(2 * n_, 0.0);
-  for (int end = 0; end < 2; ++end) {
-    const int k = end == 0 ? 0 : N;
-    std::copy(w + StateOffset(k), w + StateOffset(k) + n_, y.begin());
-    costate_point p{};
-    p.z = mesh_.Node(k);
-    p.y = y.data();
-    p.u = zeros_u_.data();
-    p.c = constants_.data();
-    p.d = d_node_.data() + static_cast<size_t>(k) * nd_;
-    p.dd = dd_node_.data() + static_cast<size_t>(k) * nd_;
-    st = Check(problem_.Model().eval_A(&p, av.data()), av.data(), pa.nnz(), "eval_A", [&] { return " at " + PointLabel(p.z); });
-    if (!st.ok()) return st;
-    std::vector<double> a(static_cast<size_t>(n_) * n_, 0.0);
-    for (int e = 0; e < pa.nnz(); ++e) a[static_cast<size_t>(pa.col[e]) * n_ + pa.row[e]] = av[e];
-    if (!SolveTransposed(n_, a, end == 0 ? lambda0 : lambdaN))
-      return Failure(COSTATE_NONFINITE, "the mass matrix A is singular at " + PointLabel(p.z));
-  }
+  for (int i = 0; i < n_; ++i)
+    y[i] = midpoint ? 0.5 * (w[StateOffset(k) + i] + w[StateOffset(k + 1) + i]) : w[StateOffset(k) + i];
+  costate_point p{};
+  p.z = midpoint ? mesh_.Midpoint(k) : mesh_.Node(k);
+  p.y = y.data();
+  p.u = zeros_u_.data();
+  p.c = constants_.data();
+  p.d = (midpoint ? d_mid_ : d_node_).data() + static_cast<size_t>(k) * nd_;
+  p.dd = (midpoint ? dd_mid_ : dd_node_).data() + static_cast<size_t>(k) * nd_;
+  EvalStatus st = Check(problem_.Model().eval_A(&p, av.data()), av.data(), pa.nnz(), "eval_A", [&] { return " at " + PointLabel(p.z); });
+  if (!st.ok()) return st;
+  a->assign(static_cast<size_t>(n_) * n_, 0.0);
+  for (int e = 0; e < pa.nnz(); ++e) (*a)[static_cast<size_t>(pa.col[e]) * n_ + pa.row[e]] = av[e];
   return {};
 }
 
@@ -1054,23 +1067,48 @@ EvalStatus DirectTranscription::NodeCostates(const double* w, const double* mu, 
     }
     return {};
   }
-  // kMidpointAverage: the indirect scheme's costates satisfy (lambda_k + lambda_{k+1}) / 2 =
-  // mu_k / h_k; run that recursion forward from lambda_0 and backward from lambda_N (EndCostates)
-  // and blend the two linearly in k, so both ends hold exactly and the midpoint relations to
-  // (the two runs' mismatch) / N.
+  // kMidpointAverage: the indirect scheme's momenta P_k = A(x_k)^T lambda_k satisfy
+  // (P_k + P_{k+1}) / 2 = A(xbar_k)^T mu_k / h_k (its momentum form, plugin/discretisation.cpp;
+  // P = lambda when A is constant); run that recursion forward from P_0 and backward from P_N
+  // (EndCostates) and blend the two linearly in k, so both ends hold exactly and the midpoint
+  // relations to (the two runs' mismatch) / N; then lambda_k = A(x_k)^{-T} P_k.
+  const bool varying_a = problem_.Model().W.nnz > 0;
+  auto times_a_transposed = [&](const std::vector<double>& a, const double* v, double* out_v) {
+    for (int j = 0; j < n_; ++j) {
+      double sum = 0.0;
+      for (int i = 0; i < n_; ++i) sum += a[static_cast<size_t>(j) * n_ + i] * v[i];  // (A^T v)_j = sum_i A_ij v_i
+      out_v[j] = sum;
+    }
+  };
   std::vector<double> l0(n_), lN(n_);
   EvalStatus st = EndCostates(w, mu, l0.data(), lN.data());
   if (!st.ok()) return st;
+  std::vector<double> a, p_mid(mid), p0(l0), pN(lN);
+  if (varying_a) {
+    for (int k = 0; k < N; ++k) {
+      if (!(st = MassMatrixAt(w, k, true, &a)).ok()) return st;
+      times_a_transposed(a, mid.data() + static_cast<size_t>(k) * n_, p_mid.data() + static_cast<size_t>(k) * n_);
+    }
+    if (!(st = MassMatrixAtNode(w, 0, &a)).ok()) return st;
+    times_a_transposed(a, l0.data(), p0.data());
+    if (!(st = MassMatrixAtNode(w, N, &a)).ok()) return st;
+    times_a_transposed(a, lN.data(), pN.data());
+  }
   std::vector<double> fwd(static_cast<size_t>(N + 1)), bwd(static_cast<size_t>(N + 1));
   for (int i = 0; i < n_; ++i) {
-    fwd[0] = l0[i];
-    for (int k = 0; k < N; ++k) fwd[k + 1] = 2 * L(k, i) - fwd[k];
-    bwd[N] = lN[i];
-    for (int k = N - 1; k >= 0; --k) bwd[k] = 2 * L(k, i) - bwd[k + 1];
+    fwd[0] = p0[i];
+    for (int k = 0; k < N; ++k) fwd[k + 1] = 2 * p_mid[static_cast<size_t>(k) * n_ + i] - fwd[k];
+    bwd[N] = pN[i];
+    for (int k = N - 1; k >= 0; --k) bwd[k] = 2 * p_mid[static_cast<size_t>(k) * n_ + i] - bwd[k + 1];
     for (int k = 0; k <= N; ++k) {
       const double t = static_cast<double>(k) / N;
       out(k, i) = (1 - t) * fwd[k] + t * bwd[k];
     }
+  }
+  for (int k = 0; k <= N && varying_a; ++k) {
+    if (!(st = MassMatrixAtNode(w, k, &a)).ok()) return st;
+    if (!SolveTransposed(n_, a, lambda->data() + static_cast<size_t>(k) * n_))
+      return Failure(COSTATE_NONFINITE, "the mass matrix A is singular at " + PointLabel(mesh_.Node(k)));
   }
   return {};
 }
@@ -1148,6 +1186,9 @@ DirectComparison CompareWithIndirect(const DirectResult& direct, Discretisation&
   c.indirect_objective = obj.total;
   c.objective_gap = c.direct_objective - c.indirect_objective;
   c.relative_objective_gap = std::fabs(c.objective_gap) / std::max(1e-300, std::fabs(c.indirect_objective));
+  std::vector<double> lambda_mid;
+  st = disc.MidpointCostates(z, &lambda_mid);
+  if (!st.ok()) throw EvalError(st.code, "indirect midpoint costates: " + st.message);
   c.costate_error.assign(n, 0.0);
   c.scaled_costate_error.assign(n, 0.0);
   for (int i = 0; i < n; ++i) {
@@ -1167,7 +1208,7 @@ DirectComparison CompareWithIndirect(const DirectResult& direct, Discretisation&
     c.scaled_costate_error[i] = c.costate_error[i] / scale;
     if (static_cast<int>(direct.multipliers.size()) >= N * n)
       for (int k = 0; k < N; ++k) {
-        const double lbar = 0.5 * (z[static_cast<size_t>(k) * 2 * n + n + i] + z[static_cast<size_t>(k + 1) * 2 * n + n + i]);
+        const double lbar = lambda_mid[static_cast<size_t>(k) * n + i];
         const double lmid = direct.multipliers[static_cast<size_t>(k) * n + i] / disc.GetMesh().Step(k);
         c.max_scaled_midpoint_error = std::max(c.max_scaled_midpoint_error, std::fabs(lmid - lbar) / scale);
       }
@@ -1194,7 +1235,7 @@ std::string DirectComparison::Report(const Problem& problem) const {
                   problem.CostateNames()[i].c_str(), costate_error[i], scaled_costate_error[i]);
     out += line;
   }
-  std::snprintf(line, sizeof line, "mu_k / h_k against the indirect (lambda_k + lambda_{k+1}) / 2: %.3e (relative)\n",
+  std::snprintf(line, sizeof line, "mu_k / h_k against the indirect midpoint costates: %.3e (relative)\n",
                 max_scaled_midpoint_error);
   out += line;
   std::snprintf(line, sizeof line, "states: max |error| %.3e; controls: max |error| %.3e\n", max_state_error, max_control_error);

@@ -268,6 +268,8 @@ bool NewtonOptions::IsValid(std::string* why) const {
     out << "NewtonOptions::tolerance must be positive, got " << tolerance;
   } else if (max_iterations < 1) {
     out << "NewtonOptions::max_iterations must be at least 1, got " << max_iterations;
+  } else if (!(roundoff_factor >= 0.0)) {
+    out << "NewtonOptions::roundoff_factor must be non-negative, got " << roundoff_factor;
   } else if (!(lambda_min > 0.0 && lambda_min <= 1.0)) {
     out << "NewtonOptions::lambda_min must be in (0, 1], got " << lambda_min;
   } else if (!(initial_damping >= lambda_min && initial_damping <= 1.0)) {
@@ -588,7 +590,18 @@ NewtonSummary NewtonSolver::Solve(NonlinearSystem& system, double* z_out) {
       lambda = std::min(1.0, mu);
     }
     record.predicted_damping = lambda;
+    // At the round-off level the corrections are noise: no damping passes the monotonicity test,
+    // yet the iterate is as accurate as the arithmetic allows.
+    auto at_roundoff_level = [&]() { return norm_dz <= opt.roundoff_factor * opt.tolerance; };
+    auto finish_at_roundoff_level = [&]() -> NewtonSummary& {
+      write_back();
+      return finish(NewtonStatus::kConverged,
+                    "the correction " + FormatDouble(norm_dz) + " stagnates at the round-off level (tolerance " +
+                        FormatDouble(opt.tolerance) + ", accepted below " + FormatDouble(opt.roundoff_factor) +
+                        " times it) at iteration " + std::to_string(k));
+    };
     if (!(lambda >= opt.lambda_min)) {
+      if (at_roundoff_level()) return finish_at_roundoff_level();
       write_back();
       return finish(NewtonStatus::kDampingTooSmall,
                     "predicted damping factor " + FormatDouble(lambda) + " below lambda_min " +
@@ -697,6 +710,7 @@ NewtonSummary NewtonSolver::Solve(NonlinearSystem& system, double* z_out) {
       }
       // A NaN mu' (from an overflowing correction) must not jump straight to lambda_min.
       if (!reduce(std::isnan(mu_prime) ? 0.5 * lambda : std::min(mu_prime, 0.5 * lambda))) {
+        if (at_roundoff_level()) return finish_at_roundoff_level();
         write_back();
         return finish(NewtonStatus::kDampingTooSmall,
                       "damping factor reached lambda_min " + FormatDouble(opt.lambda_min) + " at iteration " +

@@ -24,6 +24,8 @@ NewtonBackend::NewtonBackend() {
   table_.AddBool("restricted", &o.restricted, "restricted monotonicity test theta <= C (1 - lambda/4)");
   table_.AddBool("retry_larger_step", &o.retry_larger_step, "retry once with a larger predicted step");
   table_.AddBool("apply_final_correction", &o.apply_final_correction, "add the last simplified correction");
+  table_.AddDouble("roundoff_factor", &o.roundoff_factor,
+                   "converged when no step passes but the correction is within this factor of the tolerance (round-off)");
   table_.AddChoice(
       "linear_solver", {"klu", "umfpack"}, [&o](const std::string& v) { FromString(v, &o.linear_solver); },
       [&o] { return std::string(ToString(o.linear_solver)); }, "sparse LU of the Newton matrix (method.md section 4)");

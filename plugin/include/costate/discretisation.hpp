@@ -124,6 +124,10 @@ class Discretisation final : public NonlinearSystem {
 
   // Controls at the midpoints (N x m, interval-major).
   EvalStatus Controls(const double* z, std::vector<double>* u);
+  // Costates at the midpoints (N x n): (lambda_k + lambda_{k+1}) / 2 when A is constant, the
+  // momentum form's A(xbar)^{-T} (P_k + P_{k+1}) / 2 when it depends on the states (method.md
+  // section 3). They are the multipliers mu_k / h_k of the direct midpoint transcription.
+  EvalStatus MidpointCostates(const double* z, std::vector<double>* lambda);
   EvalStatus Objective(const double* z, ObjectiveValue* out);
   // dJ/dc_j = sum_k h_k dH/dc_j(midpoint k, y' = delta_k) + d(q_i + q_f)/dc_j + boundary-map terms
   // (eval_dH_dc, eval_dq_dc), at a solution Z: the sensitivity of the optimum to each constant.
@@ -171,6 +175,11 @@ class Discretisation final : public NonlinearSystem {
   std::vector<int> prod_entry_, prod_dudy_, prod_pos_;
   std::vector<int> left_to_global_, right_to_global_;      // N x nnz_block_
   std::vector<int> bc_y0_to_global_, bc_yN_to_global_, bc_rho_to_global_;
+
+  // A depends on the states: the costate rows use the momentum form (method.md section 3).
+  bool momentum_form_ = false;
+  EvalStatus MomentumMidpoint(int k, const double* y0, const double* y1, Workspace& ws);
+  EvalStatus MomentumJacobian(int k, double* values, Workspace& ws);
 
   std::unique_ptr<Workspace> ws_;
 };

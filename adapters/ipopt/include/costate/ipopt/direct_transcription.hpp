@@ -127,8 +127,8 @@ const std::vector<int>& IpoptStatuses();
 
 // How nodal costates are recovered from the multipliers.
 enum class CostateRecovery {
-  // The indirect scheme's costates: the recursion (lambda_k + lambda_{k+1}) / 2 = mu_k / h_k from
-  // both ends (EndCostates), blended linearly. Exact for constant A (see above).
+  // The indirect scheme's costates: the recursion (P_k + P_{k+1}) / 2 = A(xbar_k)^T mu_k / h_k on
+  // the momenta P_k = A(x_k)^T lambda_k from both ends (EndCostates), blended linearly. Exact.
   kMidpointAverage,
   // Linear interpolation of the midpoint values mu_k / h_k to the nodes (extrapolation at the
   // ends): smooth, O(h^2) from the indirect costates.
@@ -195,6 +195,9 @@ class DirectTranscription {
   void MidpointCostates(const double* mu, std::vector<double>* lambda) const;  // N x n: mu_k / h_k
   // lambda_0 and lambda_N (n each) from the boundary multipliers.
   EvalStatus EndCostates(const double* w, const double* mu, double* lambda0, double* lambdaN);
+  // A at node k, or at xbar_k on interval k (midpoint), dense column-major n x n.
+  EvalStatus MassMatrixAtNode(const double* w, int k, std::vector<double>* a);
+  EvalStatus MassMatrixAt(const double* w, int k, bool midpoint, std::vector<double>* a);
   EvalStatus NodeCostates(const double* w, const double* mu, std::vector<double>* lambda,  // (N + 1) x n
                           CostateRecovery method = CostateRecovery::kMidpointAverage);
   // y = (x, lambda) at the nodes with the recovered costates, the controls, rho.

@@ -108,6 +108,11 @@ struct NewtonOptions {
   // On convergence add the last simplified correction dZbar (x* = x + dZbar, as NLEQ-ERR does); it
   // costs one residual evaluation and gains the digits of one more simplified Newton step.
   bool apply_final_correction = true;
+  // Near the solution of an ill-conditioned system the corrections are round-off noise: no damping
+  // passes the monotonicity test although the iterate is as accurate as the arithmetic allows.
+  // When that happens with a Newton correction at most roundoff_factor * tolerance, the solve ends
+  // as kConverged and says so in its message; 0 turns this off (such a solve ends kDampingTooSmall).
+  double roundoff_factor = 100.0;
 
   // Linear algebra (method.md section 4). Ignored when a LinearSolver is given to NewtonSolver.
   LinearSolverType linear_solver = LinearSolverType::kKlu;
