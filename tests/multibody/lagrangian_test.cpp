@@ -2,7 +2,10 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <Eigen/Dense>
+#include <algorithm>
 #include <fstream>
+#include <functional>
 
 #include "costate/discretisation.hpp"
 #include "costate/newton/newton_solver.hpp"
@@ -56,6 +59,171 @@ ex Sym(const Ocp& ocp, const std::string& name) {
   return 0;
 }
 
+
+// A solution of a planar chain of pendulums in absolute angles th_i (rates w_i), mapped to natural
+// coordinates: body b at pos_b = sum_{i <= b} l_i n_i with n_i = (sin, cos)(th_i) (y downward), velocity
+// v = J w with J_bi = l_i t_i (i <= b), t_i = (cos, -sin)(th_i). The costates follow the momenta
+// P = A(x)^T lambda of both models (indexed by state; lambda_i belongs to dynamics row i, which need
+// not be the row of state i) under this point transformation: p_w = J^T P_vel and
+// p_th = J^T P_pos + (d(J w)/d th)^T P_vel. P_vel = M J (J^T M J)^{-1} p_w (M the point masses) and the
+// least-norm P_pos solve them; the natural costates are A_nat^{-T} P_nat. What belongs to the
+// constraint forces (normal to the rods) is not in the minimal solution and starts at 0: Newton
+// supplies it.
+struct Chain {
+  std::vector<double> lengths, masses;
+  std::vector<std::string> angles, rates;      // minimal state names, per body
+  std::vector<std::string> x, y, vx, vy;       // natural state names, per body
+};
+
+Eigen::MatrixXd MassMatrixAt(const costate::Discretisation& d, int node, const double* y) {
+  const costate::Problem& p = d.GetProblem();
+  const costate::BlockPattern& pa = p.Pattern(costate::Block::kA);
+  std::vector<double> out(pa.nnz()), u(std::max(1, p.NumControls()), 0.0);
+  costate_point q{};
+  q.z = d.GetMesh().Node(node);
+  q.y = y;
+  q.u = u.data();
+  q.c = d.Constants().data();
+  REQUIRE(p.Model().eval_A(&q, out.data()) == 0);
+  Eigen::MatrixXd a = Eigen::MatrixXd::Zero(p.NumStates(), p.NumStates());
+  for (int e = 0; e < pa.nnz(); ++e) a(pa.row[e], pa.col[e]) = out[e];
+  return a;
+}
+
+std::vector<double> NaturalFromMinimal(const Chain& chain, const costate::Discretisation& minimal,
+                                       const std::vector<double>& zm, const costate::Discretisation& natural) {
+  const int k = static_cast<int>(chain.lengths.size());
+  auto index = [](const costate::Discretisation& d, const std::string& name) {
+    const auto& names = d.GetProblem().StateNames();
+    const int i = static_cast<int>(std::find(names.begin(), names.end(), name) - names.begin());
+    REQUIRE(i < static_cast<int>(names.size()));
+    return i;
+  };
+  const int nm = minimal.GetProblem().NumStates(), nn = natural.GetProblem().NumStates();
+  std::vector<int> i_th(k), i_w(k), i_x(k), i_y(k), i_vx(k), i_vy(k);
+  for (int b = 0; b < k; ++b) {
+    i_th[b] = index(minimal, chain.angles[b]);
+    i_w[b] = index(minimal, chain.rates[b]);
+    i_x[b] = index(natural, chain.x[b]);
+    i_y[b] = index(natural, chain.y[b]);
+    i_vx[b] = index(natural, chain.vx[b]);
+    i_vy[b] = index(natural, chain.vy[b]);
+  }
+  Eigen::MatrixXd M = Eigen::MatrixXd::Zero(2 * k, 2 * k);
+  for (int b = 0; b < k; ++b) M(2 * b, 2 * b) = M(2 * b + 1, 2 * b + 1) = chain.masses[b];
+  std::vector<double> zn(natural.Size(), 0.0);
+  for (int node = 0; node <= minimal.NumIntervals(); ++node) {
+    const double* ym = zm.data() + minimal.NodeOffset(node);
+    double* yn = zn.data() + natural.NodeOffset(node);
+    const Eigen::VectorXd p_min =
+        MassMatrixAt(minimal, node, ym).transpose() * Eigen::Map<const Eigen::VectorXd>(ym + nm, nm);
+    Eigen::VectorXd th(k), w(k), p_th(k), p_w(k);
+    for (int i = 0; i < k; ++i) {
+      th(i) = ym[i_th[i]];
+      w(i) = ym[i_w[i]];
+      p_th(i) = p_min(i_th[i]);
+      p_w(i) = p_min(i_w[i]);
+    }
+    Eigen::MatrixXd J = Eigen::MatrixXd::Zero(2 * k, k);
+    Eigen::VectorXd pos = Eigen::VectorXd::Zero(2 * k), cross = Eigen::VectorXd::Zero(k);
+    for (int b = 0; b < k; ++b)
+      for (int i = 0; i <= b; ++i) {
+        pos(2 * b) += chain.lengths[i] * std::sin(th(i));
+        pos(2 * b + 1) += chain.lengths[i] * std::cos(th(i));
+        J(2 * b, i) = chain.lengths[i] * std::cos(th(i));
+        J(2 * b + 1, i) = -chain.lengths[i] * std::sin(th(i));
+      }
+    const Eigen::VectorXd vel = J * w;
+    const Eigen::VectorXd p_vel = M * J * (J.transpose() * M * J).ldlt().solve(p_w);
+    for (int b = 0; b < k; ++b)
+      for (int i = 0; i <= b; ++i)  // P_vel_b . d v_b / d th_i, d v_b / d th_i = -l_i w_i n_i
+        cross(i) -= chain.lengths[i] * w(i) * (p_vel(2 * b) * std::sin(th(i)) + p_vel(2 * b + 1) * std::cos(th(i)));
+    const Eigen::VectorXd p_pos = J * (J.transpose() * J).ldlt().solve(p_th - cross);
+    Eigen::VectorXd p_nat = Eigen::VectorXd::Zero(nn);
+    for (int b = 0; b < k; ++b) {
+      yn[i_x[b]] = pos(2 * b);
+      yn[i_y[b]] = pos(2 * b + 1);
+      yn[i_vx[b]] = vel(2 * b);
+      yn[i_vy[b]] = vel(2 * b + 1);
+      p_nat(i_x[b]) = p_pos(2 * b);
+      p_nat(i_y[b]) = p_pos(2 * b + 1);
+      p_nat(i_vx[b]) = p_vel(2 * b);
+      p_nat(i_vy[b]) = p_vel(2 * b + 1);
+    }
+    Eigen::Map<Eigen::VectorXd>(yn + nn, nn) = MassMatrixAt(natural, node, yn).transpose().lu().solve(p_nat);
+  }
+  return zn;
+}
+
+struct ChainComparison {
+  double j_minimal[2], j_natural[2];
+  double angle_error = 0.0, length_error = 0.0;  // on the finer mesh
+  int natural_iterations = 0;
+};
+
+// Both models on meshes N and 2N: the minimal one from its guess, the natural one from the mapped
+// minimal optimum with alpha set and the boundary parameters rho(y at the final node) (in the
+// natural model's order).
+ChainComparison CompareChain(const std::string& minimal_model, const std::string& natural_model, const Chain& chain,
+                             int intervals, double alpha, const std::function<std::vector<double>(const double*)>& rho_of) {
+  costate::symbolic::BuildOptions options;
+  options.cache_dir = COSTATE_TEST_CACHE_DIR;
+  auto load = [&](const std::string& name) {
+    auto build = costate::symbolic::BuildPlugin(Example(name), options);
+    return costate::Problem::Load(build.plugin_path, build.hash);
+  };
+  costate::Problem pm = load(minimal_model), pn = load(natural_model);
+  ChainComparison out;
+  for (int pass = 0; pass < 2; ++pass) {
+    const int n = pass == 0 ? intervals : 2 * intervals;
+    const costate::Mesh mesh = costate::Mesh::Uniform(n, pm.MeshBegin(), pm.MeshEnd());
+    costate::Discretisation minimal(pm, mesh), natural(pn, mesh);
+    std::vector<double> zm = minimal.InitialGuess();
+    REQUIRE(costate::SolveNewton({}, minimal, &zm).Converged());
+    std::vector<double> u;
+    REQUIRE(minimal.Controls(zm.data(), &u).ok());
+    natural.SetConstant("alpha", alpha);
+    std::vector<double> zn = NaturalFromMinimal(chain, minimal, zm, natural);
+    const std::vector<double> rho = rho_of(zn.data() + natural.NodeOffset(n));
+    REQUIRE(static_cast<int>(rho.size()) == pn.NumParams());
+    std::copy(rho.begin(), rho.end(), zn.begin() + natural.ParamOffset());
+    natural.SetControlWarmStart(u);
+    costate::NewtonSummary s = costate::SolveNewton({}, natural, &zn);
+    INFO(s.FullReport());
+    REQUIRE(s.Converged());
+    out.natural_iterations = std::max(out.natural_iterations, s.iterations);
+    costate::ObjectiveValue om, on;
+    REQUIRE(minimal.Objective(zm.data(), &om).ok());
+    REQUIRE(natural.Objective(zn.data(), &on).ok());
+    out.j_minimal[pass] = om.total;
+    out.j_natural[pass] = on.total;
+    // Angle of each rod from the natural solution against the minimal one, and the rod lengths.
+    const std::vector<double> zm_mapped = NaturalFromMinimal(chain, minimal, zm, natural);
+    out.angle_error = out.length_error = 0.0;
+    const int nn = pn.NumStates();
+    auto index = [&](const std::string& name) {
+      const auto& names = pn.StateNames();
+      return static_cast<int>(std::find(names.begin(), names.end(), name) - names.begin());
+    };
+    for (int node = 0; node <= n; ++node) {
+      const double* a = zn.data() + natural.NodeOffset(node);
+      const double* b = zm_mapped.data() + natural.NodeOffset(node);
+      double ax = 0, ay = 0, bx = 0, by = 0;  // the previous body's position
+      for (size_t body = 0; body < chain.lengths.size(); ++body) {
+        const int ix = index(chain.x[body]), iy = index(chain.y[body]);
+        const double angle_a = std::atan2(a[ix] - ax, a[iy] - ay), angle_b = std::atan2(b[ix] - bx, b[iy] - by);
+        out.angle_error = std::max(out.angle_error, std::fabs(std::remainder(angle_a - angle_b, 2 * M_PI)));
+        out.length_error = std::max(out.length_error, std::fabs(std::hypot(a[ix] - ax, a[iy] - ay) - chain.lengths[body]));
+        ax = a[ix], ay = a[iy], bx = b[ix], by = b[iy];
+      }
+    }
+    (void)nn;
+  }
+  return out;
+}
+
+// Richardson extrapolation of a second-order quantity from meshes N and 2N.
+double Extrapolate(const double* j) { return j[1] + (j[1] - j[0]) / 3.0; }
 }  // namespace
 
 TEST_CASE("the pendulum through lagrangian: equals the hand-expanded natural-coordinate residuals", "[multibody]") {
@@ -176,3 +344,42 @@ TEST_CASE("lagrangian: and der() errors name the file, the line and the problem"
     }
   }
 }
+
+TEST_CASE("the pendulum in natural coordinates reaches the optimum of the minimal coordinate", "[multibody]") {
+  // pendulum_natural.yaml (x1, y1, vx, vy, the rod by a penalty, alpha = 1e4 here) against
+  // pendulum_theta.yaml on the same meshes, from the theta optimum mapped to natural coordinates.
+  Chain chain{{1.0}, {1.0}, {"theta"}, {"omega"}, {"x1"}, {"y1"}, {"vx"}, {"vy"}};
+  // theta_f, r_f, rdot_f of the final map from the mapped final state (x1, y1, vx, vy).
+  const ChainComparison c = CompareChain("pendulum_theta", "pendulum_natural", chain, 800, 1e4, [](const double* y) {
+    return std::vector<double>{std::atan2(y[0], y[1]), std::hypot(y[0], y[1]), 0.0};
+  });
+  const double minimal = Extrapolate(c.j_minimal), natural = Extrapolate(c.j_natural);
+  CAPTURE(c.j_minimal[0], c.j_minimal[1], c.j_natural[0], c.j_natural[1], minimal, natural, c.angle_error, c.length_error);
+  WARN("minimal " << minimal << ", natural " << natural << ", angle error " << c.angle_error << ", length error "
+                  << c.length_error << ", natural iterations " << c.natural_iterations);
+  CHECK(minimal == Approx(4.78351876).epsilon(1e-6));  // the reference of pendulum_theta.yaml
+  // The penalty's bias at alpha = 1e4 is about 1e-4 (it falls as 1/alpha: 9.4e-4 at 1e3).
+  CHECK(std::fabs(natural - minimal) / minimal < 5e-5);
+  CHECK(c.angle_error < 1e-3);   // rad, on 1600 intervals
+  CHECK(c.length_error < 1e-4);  // the rod's compliance at alpha = 1e4
+  CHECK(c.natural_iterations <= 10);
+}
+
+TEST_CASE("the double pendulum in natural coordinates reaches the optimum of the minimal angles", "[multibody]") {
+  // double_pendulum_natural.yaml (two point masses, two length constraints by the penalty, alpha = 1e4
+  // here) against double_pendulum.yaml (lagrangian: in th1, th2), from the minimal optimum mapped.
+  Chain chain{{1.0, 1.0}, {1.0, 1.0}, {"th1", "th2"}, {"w1", "w2"}, {"x1", "x2"}, {"y1", "y2"},
+              {"vx1", "vx2"}, {"vy1", "vy2"}};
+  const ChainComparison c =
+      CompareChain("double_pendulum", "double_pendulum_natural", chain, 300, 1e4,
+                   [](const double*) { return std::vector<double>{1.0, 1.0, 0.0, 0.0}; });  // r1, r2, rd1, rd2
+  const double minimal = Extrapolate(c.j_minimal), natural = Extrapolate(c.j_natural);
+  CAPTURE(c.j_minimal[0], c.j_minimal[1], c.j_natural[0], c.j_natural[1], minimal, natural, c.angle_error, c.length_error);
+  WARN("minimal " << minimal << ", natural " << natural << ", angle error " << c.angle_error << ", length error "
+                  << c.length_error << ", natural iterations " << c.natural_iterations);
+  CHECK(std::fabs(natural - minimal) / minimal < 5e-5);
+  CHECK(c.angle_error < 1e-3);
+  CHECK(c.length_error < 1e-4);
+  CHECK(c.natural_iterations <= 15);
+}
+
