@@ -1,5 +1,6 @@
 #!/usr/bin/python3
-"""Generation and compilation time of the chain of N pendulums (bench/chain_model.py), N = 1..25.
+"""Generation and compilation time of the chain of N pendulums (bench/chain_model.py), N = 1..25,
+written by hand (der() of definitions) and through the `lagrangian:` section (--form both, the default).
 
 For each N the script writes the model file (4N states), generates the C++ of the plugin and times
 it, then compiles the generated directory with its own Makefile (make -jJOBS, -O2) and times that.
@@ -15,6 +16,7 @@ build-*/cli/costate found (`costate gen MODEL -o DIR`: process wall time).
 
     /usr/bin/python3 bench/chain_generation.py                 # N = 1, 5, 10, 15, 20, 25
     /usr/bin/python3 bench/chain_generation.py --n 1-25 --jobs 2
+    /usr/bin/python3 bench/chain_generation.py --form lagrangian --no-compile
 """
 import argparse
 import glob
@@ -30,7 +32,7 @@ import time
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 sys.path.insert(0, HERE)
-from chain_model import chain_model  # noqa: E402
+from chain_model import FORMS  # noqa: E402
 
 
 def find_driver(explicit):
@@ -109,7 +111,11 @@ def main():
     ap.add_argument("--opt", default="-O2", help="optimisation flags of the plugin build")
     ap.add_argument("--driver", default="", help="generator executable (symbolic_generate or costate)")
     ap.add_argument("--keep", default="", help="keep the generated directories under this path")
+    ap.add_argument("--form", default="both", choices=["both"] + sorted(FORMS),
+                    help="the hand-written model, the lagrangian: one, or both side by side")
+    ap.add_argument("--no-compile", action="store_true", help="time the generation only")
     args = ap.parse_args()
+    forms = sorted(FORMS, key=lambda f: f != "hand") if args.form == "both" else [args.form]
 
     driver, kind = find_driver(args.driver)
     work = args.keep or tempfile.mkdtemp(prefix="costate-chain-")
@@ -117,28 +123,35 @@ def main():
     print(f"generator: {driver} ({'in-process derive + emit time' if kind == 'driver' else 'wall time of costate gen'})")
     print(f"compiler: make -j{args.jobs} OPT={args.opt}; work directory {work}")
     print()
-    header = (f"{'N':>3} {'states':>6} {'generation s':>13} {'gen cpu s':>9} {'compile s':>10} {'compile cpu s':>13}"
-              f" {'files':>5} {'source kB':>9}")
+    header = (f"{'form':>10} {'N':>3} {'states':>6} {'generation s':>13} {'gen cpu s':>9} {'compile s':>10}"
+              f" {'compile cpu s':>13} {'files':>5} {'source kB':>9}")
     print(header)
     print("-" * len(header))
-    rows = []
+    rows = []  # (form, N, states, generation, wall, compile, generation cpu, compile cpu)
     try:
         for n in parse_counts(args.n):
-            model = os.path.join(work, f"chain{n}.yaml")
-            with open(model, "w") as f:
-                f.write(chain_model(n))
-            out_dir = os.path.join(work, f"chain{n}")
-            shutil.rmtree(out_dir, ignore_errors=True)
-            gen_s, wall_s, gen_cpu = generate(driver, kind, model, out_dir)
-            sources = [p for p in os.listdir(out_dir) if p.endswith(".cpp")]
-            kb = sum(os.path.getsize(os.path.join(out_dir, p)) for p in os.listdir(out_dir)) / 1024
-            comp_s, comp_cpu = compile_dir(out_dir, args.jobs, args.opt)
-            rows.append((n, 4 * n, gen_s, wall_s, comp_s, gen_cpu, comp_cpu))
-            print(f"{n:>3} {4 * n:>6} {gen_s:>13.3f} {gen_cpu:>9.3f} {comp_s:>10.2f} {comp_cpu:>13.2f}"
-                  f" {len(sources):>5} {kb:>9.0f}", flush=True)
+            for form in forms:
+                model = os.path.join(work, f"chain{n}_{form}.yaml")
+                with open(model, "w") as f:
+                    f.write(FORMS[form](n))
+                out_dir = os.path.join(work, f"chain{n}_{form}")
+                shutil.rmtree(out_dir, ignore_errors=True)
+                gen_s, wall_s, gen_cpu = generate(driver, kind, model, out_dir)
+                sources = [p for p in os.listdir(out_dir) if p.endswith(".cpp")]
+                kb = sum(os.path.getsize(os.path.join(out_dir, p)) for p in os.listdir(out_dir)) / 1024
+                comp_s, comp_cpu = (float("nan"), float("nan")) if args.no_compile else compile_dir(out_dir, args.jobs, args.opt)
+                rows.append((form, n, 4 * n, gen_s, wall_s, comp_s, gen_cpu, comp_cpu))
+                print(f"{form:>10} {n:>3} {4 * n:>6} {gen_s:>13.3f} {gen_cpu:>9.3f} {comp_s:>10.2f} {comp_cpu:>13.2f}"
+                      f" {len(sources):>5} {kb:>9.0f}", flush=True)
     finally:
         if not args.keep:
             shutil.rmtree(work, ignore_errors=True)
+    for form in forms:
+        report([r[1:] for r in rows if r[0] == form], form)
+
+
+def report(rows, form):
+    """Growth exponents and targets of one form; rows are (N, states, generation, wall, compile, cpus)."""
     big = [r for r in rows if r[0] >= 5] or rows
     p_gen = fit_exponent([r[1] for r in big], [r[2] for r in big])
     p_comp = fit_exponent([r[1] for r in big], [r[4] for r in big])
@@ -146,15 +159,15 @@ def main():
     p_comp_cpu = fit_exponent([r[1] for r in big], [r[6] for r in big])
     load = os.getloadavg()[0]
     print()
-    print(f"growth exponents (time ~ states^p, fit over N >= 5): generation p = {p_gen:.2f} (cpu {p_gen_cpu:.2f}), "
+    print(f"{form}: growth exponents (time ~ states^p, fit over N >= 5): generation p = {p_gen:.2f} (cpu {p_gen_cpu:.2f}), "
           f"compilation p = {p_comp:.2f} (cpu {p_comp_cpu:.2f})")
     print(f"load average at the end: {load:.1f} on {os.cpu_count()} cores (wall times grow with other work; "
           f"cpu times are user + sys of the child processes)")
     last = max(rows, key=lambda r: r[1])
     if last[1] >= 100:
         ok_gen = "met" if last[2] <= 10 else "MISSED"
-        ok_comp = "met" if last[4] <= 60 else "MISSED"
-        print(f"targets at {last[1]} states: generation {last[2]:.2f} s <= 10 s {ok_gen}; "
+        ok_comp = "not measured" if math.isnan(last[4]) else ("met" if last[4] <= 60 else "MISSED")
+        print(f"{form}: targets at {last[1]} states: generation {last[2]:.2f} s <= 10 s {ok_gen}; "
               f"compilation {last[4]:.1f} s <= 60 s {ok_comp}")
 
 

@@ -15,7 +15,12 @@ theta_1 = atan2(x_1, y_1), i.e. the force tau (y_1, -x_1) / L^2 on the first mas
 hanging at rest, swing so that the tip rises (final cost 10 y_N) and end at rest, with
 integral tau^2 / 2 and |tau| <= tau_max (cosine-log barrier). 4N states, 1 control.
 
+The same chain through the `lagrangian:` section (chain_model_lagrangian: kinetic and potential
+energy, the torque's generalised forces and the N constraints; the generator derives the
+residuals above) is the second form the bench times.
+
     /usr/bin/python3 bench/chain_model.py 5 > chain5.yaml
+    /usr/bin/python3 bench/chain_model.py 5 lagrangian > chain5_lagrangian.yaml
 """
 import sys
 
@@ -78,6 +83,13 @@ def chain_model(n):
             fy += f" + tau*{xs[0]}/L^2"
         out.append(f"    - {fx}")
         out.append(f"    - {fy}")
+    out.extend(_task(n, xs, ys, vxs, vys))
+    return "\n".join(out) + "\n"
+
+
+def _task(n, xs, ys, vxs, vys):
+    """Cost, boundary conditions, bound and mesh: the same for both forms."""
+    out = []
     out.append(f"cost: {{lagrange: tau^2/2, final: 10*{ys[-1]}}}")
     out.append("boundary:")
     init = [f"{xs[i]}: 0" for i in range(n)] + [f"{ys[i]}: {i + 1}*L" for i in range(n)]
@@ -87,10 +99,49 @@ def chain_model(n):
     out.append("  final: {" + ", ".join(fin) + "}")
     out.append("controls_bounds: {tau: {min: -5, max: 5, penalty: cos_log, epsilon: 1e-3, tolerance: 1e-2}}")
     out.append("mesh: {intervals: 200}")
+    return out
+
+
+def chain_model_lagrangian(n):
+    """The chain of chain_model(n) through `lagrangian:`: T = sum m |v_i|^2 / 2, V = -sum m g y_i,
+    the torque's force (tau y_1, -tau x_1) / L^2 on the first mass and Phi_i = |p_i - p_{i-1}|^2 - L^2."""
+    if n < 1:
+        raise ValueError("a chain needs at least one link")
+    xs = [f"x{i}" for i in range(1, n + 1)]
+    ys = [f"y{i}" for i in range(1, n + 1)]
+    vxs = [f"vx{i}" for i in range(1, n + 1)]
+    vys = [f"vy{i}" for i in range(1, n + 1)]
+    out = []
+    out.append(f"# A planar chain of {n} pendulum(s) in natural coordinates through lagrangian:, {4 * n} states")
+    out.append("# (written by bench/chain_model.py; the same system as its hand-written form).")
+    out.append(f"name: chain{n}_lagrangian")
+    out.append("independent: t")
+    out.append("domain: [0, 3]")
+    out.append("constants: {L: 1, g: 9.81, m: 1, alpha: 1e3, xi: 1, w: 10}")
+    states = []
+    for i in range(n):
+        states += [xs[i], ys[i]]
+    for i in range(n):
+        states += [vxs[i], vys[i]]
+    out.append("states: [" + ", ".join(states) + "]")
+    out.append("controls: [tau]")
+    out.append("lagrangian:")
+    out.append("  coordinates: {" + ", ".join(f"{xs[i]}: {vxs[i]}, {ys[i]}: {vys[i]}" for i in range(n)) + "}")
+    out.append("  kinetic: m*(" + " + ".join(f"{vxs[i]}^2 + {vys[i]}^2" for i in range(n)) + ")/2")
+    out.append("  potential: -m*g*(" + " + ".join(ys) + ")")
+    out.append(f"  forces: {{{xs[0]}: tau*{ys[0]}/L^2, {ys[0]}: -tau*{xs[0]}/L^2}}")
+    out.append("  constraints:")
+    for i in range(n):
+        dx = f"({xs[i]} - {xs[i - 1]})" if i > 0 else xs[i]
+        dy = f"({ys[i]} - {ys[i - 1]})" if i > 0 else ys[i]
+        out.append(f"    - {dx}^2 + {dy}^2 - L^2")
+    out.extend(_task(n, xs, ys, vxs, vys))
     return "\n".join(out) + "\n"
 
 
+FORMS = {"hand": chain_model, "lagrangian": chain_model_lagrangian}
+
 if __name__ == "__main__":
-    if len(sys.argv) != 2:
-        sys.exit("usage: chain_model.py N")
-    sys.stdout.write(chain_model(int(sys.argv[1])))
+    if len(sys.argv) not in (2, 3) or (len(sys.argv) == 3 and sys.argv[2] not in FORMS):
+        sys.exit("usage: chain_model.py N [hand|lagrangian]")
+    sys.stdout.write(FORMS[sys.argv[2] if len(sys.argv) == 3 else "hand"](int(sys.argv[1])))
