@@ -226,9 +226,11 @@ ChainComparison CompareChain(const std::string& minimal_model, const std::string
 double Extrapolate(const double* j) { return j[1] + (j[1] - j[0]) / 3.0; }
 }  // namespace
 
-TEST_CASE("the pendulum through lagrangian: equals the hand-expanded natural-coordinate residuals", "[multibody]") {
-  Ocp hand = costate::symbolic::ParseModel(Example("pendulum_natural"));
+TEST_CASE("the pendulum through lagrangian: and through der() of definitions equals its hand expansion", "[multibody]") {
+  Ocp hand = costate::symbolic::ParseModel(Example("pendulum_natural_expanded"));
+  Ocp definitions = costate::symbolic::ParseModel(Example("pendulum_natural"));
   Ocp lagrange = costate::symbolic::ParseModel(Example("pendulum_lagrangian"));
+  RequireSameDynamics(definitions, hand);
   RequireSameDynamics(lagrange, hand);
   // ... and so the same necessary conditions (the costate rows of M y' + n).
   costate::symbolic::DeriveConditions(hand);
@@ -349,20 +351,26 @@ TEST_CASE("the pendulum in natural coordinates reaches the optimum of the minima
   // pendulum_natural.yaml (x1, y1, vx, vy, the rod by a penalty, alpha = 1e4 here) against
   // pendulum_theta.yaml on the same meshes, from the theta optimum mapped to natural coordinates.
   Chain chain{{1.0}, {1.0}, {"theta"}, {"omega"}, {"x1"}, {"y1"}, {"vx"}, {"vy"}};
+  // Its three forms (der() of definitions, lagrangian:, expanded by hand) reach one optimum.
   // theta_f, r_f, rdot_f of the final map from the mapped final state (x1, y1, vx, vy).
-  const ChainComparison c = CompareChain("pendulum_theta", "pendulum_natural", chain, 800, 1e4, [](const double* y) {
-    return std::vector<double>{std::atan2(y[0], y[1]), std::hypot(y[0], y[1]), 0.0};
-  });
-  const double minimal = Extrapolate(c.j_minimal), natural = Extrapolate(c.j_natural);
-  CAPTURE(c.j_minimal[0], c.j_minimal[1], c.j_natural[0], c.j_natural[1], minimal, natural, c.angle_error, c.length_error);
-  WARN("minimal " << minimal << ", natural " << natural << ", angle error " << c.angle_error << ", length error "
-                  << c.length_error << ", natural iterations " << c.natural_iterations);
-  CHECK(minimal == Approx(4.78351876).epsilon(1e-6));  // the reference of pendulum_theta.yaml
-  // The penalty's bias at alpha = 1e4 is about 1e-4 (it falls as 1/alpha: 9.4e-4 at 1e3).
-  CHECK(std::fabs(natural - minimal) / minimal < 5e-5);
-  CHECK(c.angle_error < 1e-3);   // rad, on 1600 intervals
-  CHECK(c.length_error < 1e-4);  // the rod's compliance at alpha = 1e4
-  CHECK(c.natural_iterations <= 10);
+  auto rho = [](const double* y) { return std::vector<double>{std::atan2(y[0], y[1]), std::hypot(y[0], y[1]), 0.0}; };
+  double first = NAN;
+  for (const char* form : {"pendulum_natural", "pendulum_lagrangian", "pendulum_natural_expanded"}) {
+    INFO(form);
+    const ChainComparison c = CompareChain("pendulum_theta", form, chain, 800, 1e4, rho);
+    const double minimal = Extrapolate(c.j_minimal), natural = Extrapolate(c.j_natural);
+    CAPTURE(c.j_minimal[0], c.j_minimal[1], c.j_natural[0], c.j_natural[1], minimal, natural, c.angle_error, c.length_error);
+    WARN(form << ": minimal " << minimal << ", natural " << natural << ", angle error " << c.angle_error
+              << ", length error " << c.length_error << ", natural iterations " << c.natural_iterations);
+    CHECK(minimal == Approx(4.78351876).epsilon(1e-6));  // the reference of pendulum_theta.yaml
+    // The penalty's bias at alpha = 1e4 is about 1e-4 (it falls as 1/alpha: 9.4e-4 at 1e3).
+    CHECK(std::fabs(natural - minimal) / minimal < 5e-5);
+    CHECK(c.angle_error < 1e-3);   // rad, on 1600 intervals
+    CHECK(c.length_error < 1e-4);  // the rod's compliance at alpha = 1e4
+    CHECK(c.natural_iterations <= 10);
+    if (std::isnan(first)) first = c.j_natural[1];
+    CHECK(c.j_natural[1] == Approx(first).epsilon(1e-10));  // the same equations: the same discrete optimum
+  }
 }
 
 TEST_CASE("the double pendulum in natural coordinates reaches the optimum of the minimal angles", "[multibody]") {
