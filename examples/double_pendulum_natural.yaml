@@ -2,7 +2,10 @@
 # (x1, y1) and (x2, y2), y downward, each rod length kept by the penalty formulation of method.md
 # section 1 (two holonomic constraints), written through `lagrangian:`. The same torque at the first
 # joint (virtual work tau dth1 with th1 = atan2(x1, y1)) and the same task. Its optimum must agree
-# with the minimal-coordinate one (tests/multibody).
+# with the minimal-coordinate one (tests/multibody: at alpha = 1e4, extrapolated from 300 and 600
+# intervals, J = 35.6499 against 35.6502 in th1, th2; rod angles within 2.3e-5 rad, lengths within
+# 2.1e-5; 7 Newton iterations from the mapped minimal optimum). As for pendulum_natural.yaml, Newton
+# does not converge from the guess below.
 name: double_pendulum_natural
 independent: t
 domain: [0, 3]

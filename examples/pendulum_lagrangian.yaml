@@ -1,7 +1,8 @@
 # The pendulum of pendulum_natural.yaml written through the `lagrangian:` section: the same natural
 # coordinates (x1, y1), y downward, the rod length kept by the penalty formulation of method.md
 # section 1, the same torque, cost and boundary maps. The generator derives Lagrange's equations;
-# they must equal the hand-expanded residuals of pendulum_natural.yaml (tests/multibody).
+# they must equal the residuals of pendulum_natural.yaml and pendulum_natural_expanded.yaml, and the
+# optimum theirs (tests/multibody: J = 4.783612 at alpha = 1e4, extrapolated; see pendulum_natural.yaml).
 name: pendulum_lagrangian
 independent: t
 domain: [0, 3]

@@ -1,6 +1,16 @@
 # Pendulum in natural coordinates (x1, y1), y downward, the rod length kept by a penalty
 # formulation (method.md section 1), swung up by a bounded torque from hanging at rest to a free
 # final angle at rest, rewarded for height at the end.
+#
+# Results (tests/multibody, from the optimum of pendulum_theta.yaml mapped to these coordinates):
+# alpha = 1e3, 400 intervals: J = 4.792061 (the explicit form x' = -A^{-1} b and Ipopt's direct
+# transcription give the same number: the momentum form of docs/method.md section 3). At alpha = 1e4,
+# extrapolated from 800 and 1600 intervals: J = 4.783612 against 4.783519 in theta (the penalty's bias,
+# 2e-5 relative, falls as 1/alpha); the angle atan2(x1, y1) follows theta to 6e-5 rad, the rod length
+# stays within 2e-5 of L; Newton needs 5 iterations from the mapped start.
+# Limitation: from the guess below (zero costates) Newton does not converge at any alpha tried
+# (10 .. 1e4), nor do KINSOL or Ceres: the stiff penalty makes the zero-costate start too far. Start
+# from a mapped solution (tests/multibody/lagrangian_test.cpp, NaturalFromMinimal) with --guess.
 name: pendulum_natural
 independent: t
 domain: [0, 3]
