@@ -406,6 +406,12 @@ void Discretisation::ScalingThresholds(double* threshold) const {
   std::copy(threshold_rho_.begin(), threshold_rho_.end(), threshold + ParamOffset());
 }
 
+void Discretisation::ScalingGroups(int* group) const {
+  for (int k = 0; k <= mesh_.Intervals(); ++k)
+    for (int j = 0; j < ny_; ++j) group[k * ny_ + j] = j;
+  for (int p = 0; p < r_; ++p) group[ParamOffset() + p] = ny_ + p;
+}
+
 void Discretisation::SetScalingThreshold(double threshold) {
   if (!(threshold > 0.0) || !std::isfinite(threshold)) throw std::invalid_argument("SetScalingThreshold: must be > 0");
   threshold_y_.assign(ny_, threshold);

@@ -268,6 +268,8 @@ bool NewtonOptions::IsValid(std::string* why) const {
     out << "NewtonOptions::tolerance must be positive, got " << tolerance;
   } else if (max_iterations < 1) {
     out << "NewtonOptions::max_iterations must be at least 1, got " << max_iterations;
+  } else if (!(group_scaling >= 0.0 && group_scaling <= 1.0)) {
+    out << "NewtonOptions::group_scaling must be in [0, 1], got " << group_scaling;
   } else if (!(roundoff_factor >= 0.0)) {
     out << "NewtonOptions::roundoff_factor must be non-negative, got " << roundoff_factor;
   } else if (!(lambda_min > 0.0 && lambda_min <= 1.0)) {
@@ -423,6 +425,16 @@ NewtonSummary NewtonSolver::Solve(NonlinearSystem& system, double* z_out) {
 
   std::vector<double> threshold(n, 0.0);
   system.ScalingThresholds(threshold.data());
+  std::vector<int> group(n, 0);
+  system.ScalingGroups(group.data());
+  int groups = 0;
+  for (int i = 0; i < n; ++i) {
+    if (group[i] < 0 || group[i] >= n)
+      return finish(NewtonStatus::kInvalidInput, "scaling group of " + SafeUnknownName(system, i) + " is " +
+                                                     std::to_string(group[i]) + ", not in [0, " + std::to_string(n) + ")");
+    groups = std::max(groups, group[i] + 1);
+  }
+  std::vector<double> group_max(groups, 0.0);
   for (int i = 0; i < n; ++i) {
     if (!(threshold[i] > 0.0) || !std::isfinite(threshold[i])) {
       return finish(NewtonStatus::kInvalidInput, "scaling threshold of " + SafeUnknownName(system, i) +
@@ -493,10 +505,16 @@ NewtonSummary NewtonSolver::Solve(NonlinearSystem& system, double* z_out) {
     NewtonIterationRecord record;
     record.iteration = k;
 
-    // Scaling weights w_i = max(threshold_i, (|z_i^k| + |z_i^{k-1}|) / 2): the norm follows the size
-    // of the unknowns, so "1e-10" is relative wherever an unknown is above its threshold.
+    // Scaling weights w_i = max(threshold_i, (|z_i^k| + |z_i^{k-1}|) / 2, group_scaling * max |z| of
+    // the group): the norm follows the size of the unknowns, so "1e-10" is relative wherever an
+    // unknown is above its threshold, and a zero crossing is measured against its state's size.
+    if (opt.group_scaling > 0.0) {
+      std::fill(group_max.begin(), group_max.end(), 0.0);
+      for (int i = 0; i < n; ++i) group_max[group[i]] = std::max(group_max[group[i]], std::fabs(z[i]));
+    }
     for (int i = 0; i < n; ++i) {
       weight[i] = std::max(threshold[i], 0.5 * (std::fabs(z[i]) + std::fabs(z_previous[i])));
+      if (opt.group_scaling > 0.0) weight[i] = std::max(weight[i], opt.group_scaling * group_max[group[i]]);
     }
 
     // ---- Jacobian J_k, factorised once for the Newton and all simplified corrections.

@@ -89,6 +89,8 @@ class Discretisation final : public NonlinearSystem {
   // "costate x, interval 17 (t = 0.345)", "boundary condition 'initial x'".
   std::string EquationName(int i) const override;
   void ScalingThresholds(double* threshold) const override;
+  // Component j of y at every node is group j; boundary parameter p is group 2n + p.
+  void ScalingGroups(int* group) const override;
 
   const Problem& GetProblem() const { return problem_; }
   const Mesh& GetMesh() const { return mesh_; }

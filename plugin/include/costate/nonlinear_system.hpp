@@ -47,6 +47,12 @@ class NonlinearSystem {
   virtual std::string EquationName(int i) const = 0;
   // Lower bounds of the scaling weights of the scaled norm (method.md section 6), one per unknown.
   virtual void ScalingThresholds(double* threshold) const = 0;
+  // Unknowns of one group are one quantity at different places (a state over the mesh nodes):
+  // the scaled norm may measure each against the largest of its group (NewtonOptions::
+  // group_scaling). By default every unknown is its own group.
+  virtual void ScalingGroups(int* group) const {
+    for (int i = 0; i < Size(); ++i) group[i] = i;
+  }
 };
 
 }  // namespace costate

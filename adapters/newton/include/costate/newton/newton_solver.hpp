@@ -113,6 +113,11 @@ struct NewtonOptions {
   // When that happens with a Newton correction at most roundoff_factor * tolerance, the solve ends
   // as kConverged and says so in its message; 0 turns this off (such a solve ends kDampingTooSmall).
   double roundoff_factor = 100.0;
+  // The scaling weight of an unknown is at least this fraction of the largest |z| of its group
+  // (NonlinearSystem::ScalingGroups: a state or costate over the mesh). Without it a state that
+  // crosses zero somewhere is measured there against its absolute threshold, and the monotonicity
+  // test is decided by corrections that are tiny for the state as a whole. 0 turns it off.
+  double group_scaling = 1e-2;
 
   // Linear algebra (method.md section 4). Ignored when a LinearSolver is given to NewtonSolver.
   LinearSolverType linear_solver = LinearSolverType::kKlu;

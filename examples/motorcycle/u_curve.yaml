@@ -1,0 +1,122 @@
+# Minimum-time motorcycle on the seed paper's U-curve (Bertolazzi, Biral, Da Lio, section 4.1):
+# a 50 m straight, a half circle of radius 50 m turning left, a 50 m straight (examples/tracks/u_curve.yaml:
+# costate track export examples/tracks/u_curve.yaml -o DIR writes kappa.csv, wL.csv, wR.csv).
+#
+# Model: a rigid motorcycle on two contact points a wheelbase apart, in the road's curvilinear
+# coordinates (method.md section 8: lateral offset n, to the left; heading alpha relative to the road),
+# with forward and lateral speeds u, v of the ground point under the centre of mass, yaw rate Omega,
+# roll phi (positive leaning left) and its rate omega, steering angle delta and the total longitudinal
+# tyre force Fx. The centre of mass is h above the ground point, so its lateral acceleration is
+#     a_G = v' + u Omega + h (omega' cos(phi) - omega^2 sin(phi))      (time derivatives)
+# and Newton-Euler about it gives the lateral and the roll equations
+#     m a_G = Fyf + Fyr,       Ix omega' = m g h sin(phi) - m h cos(phi) a_G,
+# which couple v' and omega' through cos(phi): written in the implicit form A(x) x' + b = 0, as they come
+# (the mass matrix is never inverted). Yaw: Iz Omega' = a Fyf - b Fyr; forward: m (u' - v Omega) = Fx - cD u^2.
+# The tyres: lateral force from sideslip and camber, Fy = N (k_alpha slip + k_phi phi), with slips
+# delta - (v + a Omega)/u (front) and -(v - b Omega)/u (rear) and the camber equal to the roll; each
+# tyre's force stays in its adherence ellipse (Fx^2 + Fy^2 <= (mu N)^2, exterior penalty). Normal loads with
+# the longitudinal load transfer, N_f = (m g b - h Fx)/w, N_r = m g - N_f; both stay positive (the wheelie
+# and stoppie limits). Drive on the rear wheel, braking split 70/30 front/rear. Engine power u Fx <= P.
+# The rider's inputs are the steering rate and the rate of Fx (bounded, cosine-log barriers): the
+# counter-steer ("out-tracking") stroke shows in delta.
+# Every time derivative is d/dt = sdot d/ds with sdot = ds/dt; the rows are divided by sdot so that A
+# depends on the states only.
+#
+# Parameters (../shared/design/vehicles.md, Fork and Borrelli's open motorcycle, MIT licence): m = 240 kg,
+# Ix = 18, Iz = 48 kg m^2, wheelbase 1.5 m with the centre of mass 0.75 m behind the front contact, h = 0.5 m,
+# |delta| <= 0.7 rad, |delta'| <= 1.5 rad/s, P = 50 kW, peak friction 1.2, camber stiffness 0.4 Fz/rad.
+# Assumed here (not in that source): cornering stiffness 12 Fz/rad, drag cD = 0.2 kg/m (rho Cd A / 2 with
+# Cd A = 0.33 m^2), |Fx'| <= 20 kN/s.
+#
+# Boundary conditions: case 1 (every switch 1, the default) fixes the whole initial motion: on the
+# centre line, upright, straight ahead at u0 with the cruise force; case 2 (every switch 0) frees it
+# except the speed and the longitudinal force (the paper keeps the longitudinal force fixed); the final
+# motion is free in both. One plugin for both: costate solve ... --set free_n=0 ... (examples/motorcycle/README.md).
+name: motorcycle_u_curve
+independent: s
+domain: [0, 257.07963267948966]
+constants:
+  m: 240          # kg
+  Ix: 18          # kg m^2, roll inertia about the centre of mass
+  Iz: 48          # kg m^2, yaw inertia
+  a: 0.75         # m, centre of mass to the front contact
+  b: 0.75         # m, centre of mass to the rear contact
+  h: 0.5          # m, height of the centre of mass
+  g: 9.81
+  mu: 1.2         # peak friction
+  k_alpha: 12     # 1/rad, cornering stiffness per unit load (assumed)
+  k_phi: 0.4      # 1/rad, camber stiffness per unit load
+  cD: 0.2         # kg/m (assumed)
+  P: 50000        # W
+  delta_rate: 1.5 # rad/s
+  Fx_rate: 20000  # N/s (assumed)
+  brake_front: 0.7
+  u0: 20          # m/s, the speed at the start (both cases)
+  margin: 0.3     # m, the contact line stays this far inside the edges
+  w_time: 1
+  w_track: 0
+  u_ref: 20
+  n_ref: 1
+data: [kappa, wL, wR]
+states: [n, alpha, u, v, Omega, phi, omega, delta, Fx]
+controls: [jdelta, jF]
+definitions:
+  K: kappa(s)
+  sdot: (u*cos(alpha) - v*sin(alpha))/(1 - n*K)
+  w: a + b
+  Nf: (m*g*b - h*Fx)/w
+  Nr: m*g - Nf
+  Fxf: -brake_front*rpos(-Fx, 10)
+  Fxr: Fx - Fxf
+  slip_f: delta - (v + a*Omega)/u
+  slip_r: -(v - b*Omega)/u
+  Fyf: Nf*(k_alpha*slip_f + k_phi*phi)
+  Fyr: Nr*(k_alpha*slip_r + k_phi*phi)
+dynamics:
+  implicit:
+    - der(n) - (u*sin(alpha) + v*cos(alpha))/sdot
+    - der(alpha) - Omega/sdot + K
+    - m*der(u) - (m*v*Omega + Fx - cD*u^2)/sdot
+    - m*(der(v) + h*cos(phi)*der(omega)) + (m*u*Omega - m*h*omega^2*sin(phi) - Fyf - Fyr)/sdot
+    - Iz*der(Omega) - (a*Fyf - b*Fyr)/sdot
+    - der(phi) - omega/sdot
+    - (Ix + m*h^2*cos(phi)^2)*der(omega) + m*h*cos(phi)*der(v) + (m*h*cos(phi)*(u*Omega - h*omega^2*sin(phi)) - m*g*h*sin(phi))/sdot
+    - der(delta) - delta_rate*jdelta/sdot
+    - der(Fx) - Fx_rate*jF/sdot
+cost:
+  lagrange: w_time/sdot + w_track*((n/n_ref)^2 + ((u - u_ref)/u_ref)^2)
+controls_bounds:
+  jdelta: {min: -1, max: 1, penalty: cos_log, epsilon: 1e-3, tolerance: 1e-2}
+  jF: {min: -1, max: 1, penalty: cos_log, epsilon: 1e-3, tolerance: 1e-2}
+constraints:
+  adherence_front: {expr: (Fxf^2 + Fyf^2)/(mu*Nf)^2 - 1, penalty: exterior, epsilon: 1e-3, tolerance: 1e-2}
+  adherence_rear: {expr: (Fxr^2 + Fyr^2)/(mu*Nr)^2 - 1, penalty: exterior, epsilon: 1e-3, tolerance: 1e-2}
+  wheelie: {expr: 0.05 - Nf/(m*g), penalty: exterior, epsilon: 1e-3, tolerance: 1e-2}
+  stoppie: {expr: 0.05 - Nr/(m*g), penalty: exterior, epsilon: 1e-3, tolerance: 1e-2}
+  engine: {expr: u*Fx/P - 1, penalty: exterior, epsilon: 1e-3, tolerance: 1e-2}
+  steering: {expr: delta, min: -0.7, max: 0.7, penalty: exterior, epsilon: 1e-3, tolerance: 1e-2}
+  road: {expr: n, min: margin - wR(s), max: wL(s) - margin, penalty: exterior, epsilon: 1e-2, tolerance: 0.01}
+boundary:
+  initial:
+    n: {value: 0, switch: fix_n}
+    alpha: {value: 0, switch: fix_alpha}
+    u: u0
+    v: {value: 0, switch: fix_v}
+    Omega: {value: 0, switch: fix_Omega}
+    phi: {value: 0, switch: fix_phi}
+    omega: {value: 0, switch: fix_omega}
+    delta: {value: 0, switch: fix_delta}
+    Fx: cD*u0^2
+  # The roll is an inverted pendulum (unstable): a free final roll lets the motorcycle fall over
+  # past the end of the road, so it ends upright; everything else is free there.
+  final: {phi: 0, omega: 0}
+guess:
+  states: {u: u0, Fx: cD*u0^2}
+mesh: {intervals: 500}
+continuation:
+  - name: leave the centre line
+    blend: {w_time: [0, 1], w_track: [1e-2, 1e-6], adherence_front_tolerance: [0.1, 0.1], adherence_rear_tolerance: [0.1, 0.1], road_tolerance: [0.1, 0.1], jdelta_epsilon: [1e-2, 1e-2], jF_epsilon: [1e-2, 1e-2]}
+  - name: tighten the penalties
+    blend: {w_track: [1e-6, 0], adherence_front_tolerance: [0.1, 1e-2], adherence_rear_tolerance: [0.1, 1e-2], road_tolerance: [0.1, 0.01]}
+  - name: sharpen the rates
+    blend: {jdelta_epsilon: [1e-2, 1e-3], jF_epsilon: [1e-2, 1e-3]}
