@@ -29,9 +29,10 @@
 # Cd A = 0.33 m^2), |Fx'| <= 20 kN/s.
 #
 # Boundary conditions: case 1 (every switch 1, the default) fixes the whole initial motion: on the
-# centre line, upright, straight ahead at u0 with the cruise force; case 2 (every switch 0) frees it
-# except the speed and the longitudinal force (the paper keeps the longitudinal force fixed); the final
-# motion is free in both. One plugin for both: costate solve ... --set free_n=0 ... (examples/motorcycle/README.md).
+# centre line, upright, straight ahead at u0 with the cruise force; case 2 (the switches of the lateral
+# motion at 0) frees it except the speed and the longitudinal force (the paper keeps the longitudinal
+# force fixed); fix_u = 0 frees the speed too. The final motion is free but for the roll (see below).
+# One plugin for both cases: examples/motorcycle/README.md, u_curve_cases.py (results there).
 name: motorcycle_u_curve
 independent: s
 domain: [0, 257.07963267948966]
@@ -66,7 +67,7 @@ definitions:
   w: a + b
   Nf: (m*g*b - h*Fx)/w
   Nr: m*g - Nf
-  Fxf: -brake_front*rpos(-Fx, 10)
+  Fxf: -brake_front*rpos(-Fx, 200)
   Fxr: Fx - Fxf
   slip_f: delta - (v + a*Omega)/u
   slip_r: -(v - b*Omega)/u
@@ -100,7 +101,7 @@ boundary:
   initial:
     n: {value: 0, switch: fix_n}
     alpha: {value: 0, switch: fix_alpha}
-    u: u0
+    u: {value: u0, switch: fix_u}
     v: {value: 0, switch: fix_v}
     Omega: {value: 0, switch: fix_Omega}
     phi: {value: 0, switch: fix_phi}

@@ -26,3 +26,10 @@ set_tests_properties(laps_qss_open laps_qss_cyclic laps_ordering laps_sensitivit
   FIXTURES_REQUIRED laps_ring LABELS laps TIMEOUT 900)
 add_test(NAME laps_models_agree COMMAND ${COSTATE_LAPS_PYTHON} ${laps_driver} agree ${laps_work})
 set_tests_properties(laps_models_agree PROPERTIES LABELS laps)
+
+# The motorcycle on the seed paper's U-curve, both cases from one plugin (examples/motorcycle/):
+# converged to 1e-10, case 2 not slower and starting at the right edge, case 1 counter-steering,
+# the mid-arc lean at its steady value; plots and u_curve.json in work/u_curve.
+add_test(NAME motorcycle_u_curve COMMAND ${COSTATE_LAPS_PYTHON} ${PROJECT_SOURCE_DIR}/examples/motorcycle/u_curve_cases.py
+  ${laps_work}/u_curve --check ${laps_cli})
+set_tests_properties(motorcycle_u_curve PROPERTIES LABELS laps TIMEOUT 600)

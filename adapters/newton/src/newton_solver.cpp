@@ -268,6 +268,8 @@ bool NewtonOptions::IsValid(std::string* why) const {
     out << "NewtonOptions::tolerance must be positive, got " << tolerance;
   } else if (max_iterations < 1) {
     out << "NewtonOptions::max_iterations must be at least 1, got " << max_iterations;
+  } else if (!(min_reduction >= 0.0 && min_reduction < 0.5)) {
+    out << "NewtonOptions::min_reduction must be in [0, 0.5), got " << min_reduction;
   } else if (!(group_scaling >= 0.0 && group_scaling <= 1.0)) {
     out << "NewtonOptions::group_scaling must be in [0, 1], got " << group_scaling;
   } else if (!(roundoff_factor >= 0.0)) {
@@ -567,6 +569,13 @@ NewtonSummary NewtonSolver::Solve(NonlinearSystem& system, double* z_out) {
                                                          FormatDouble(linear_solver_->statistics().last_rcond) +
                                                          ")");
     }
+    // A group that is still zero (the costates of a first guess) has no size of its own yet: the
+    // Newton iterate z + dZ says what size it is about to have, so that scales it too.
+    if (opt.group_scaling > 0.0) {
+      std::fill(group_max.begin(), group_max.end(), 0.0);
+      for (int i = 0; i < n; ++i) group_max[group[i]] = std::max(group_max[group[i]], std::fabs(z[i] + dz[i]));
+      for (int i = 0; i < n; ++i) weight[i] = std::max(weight[i], opt.group_scaling * group_max[group[i]]);
+    }
     const double norm_dz = ScaledNorm(dz, weight);
     record.correction = norm_dz;
     summary.final_scaled_correction = norm_dz;
@@ -726,8 +735,11 @@ NewtonSummary NewtonSolver::Solve(NonlinearSystem& system, double* z_out) {
         restore_saved();
         break;
       }
-      // A NaN mu' (from an overflowing correction) must not jump straight to lambda_min.
-      if (!reduce(std::isnan(mu_prime) ? 0.5 * lambda : std::min(mu_prime, 0.5 * lambda))) {
+      // A NaN mu' (from an overflowing correction) must not jump straight to lambda_min, and nor
+      // may a mu' far below lambda: one strongly non-linear component (a barrier's tan) makes the
+      // a-posteriori estimate tiny although a step a tenth as long passes the test.
+      if (!reduce(std::isnan(mu_prime) ? 0.5 * lambda
+                                       : std::max(std::min(mu_prime, 0.5 * lambda), opt.min_reduction * lambda))) {
         if (at_roundoff_level()) return finish_at_roundoff_level();
         write_back();
         return finish(NewtonStatus::kDampingTooSmall,

@@ -24,6 +24,8 @@ NewtonBackend::NewtonBackend() {
   table_.AddBool("restricted", &o.restricted, "restricted monotonicity test theta <= C (1 - lambda/4)");
   table_.AddBool("retry_larger_step", &o.retry_larger_step, "retry once with a larger predicted step");
   table_.AddBool("apply_final_correction", &o.apply_final_correction, "add the last simplified correction");
+  table_.AddDouble("min_reduction", &o.min_reduction,
+                   "a rejected trial shortens the step by at most this factor (0: min(mu', lambda/2))");
   table_.AddDouble("group_scaling", &o.group_scaling,
                    "scaling weights at least this fraction of the largest |z| of the unknown's state over the mesh");
   table_.AddDouble("roundoff_factor", &o.roundoff_factor,

@@ -113,6 +113,9 @@ struct NewtonOptions {
   // When that happens with a Newton correction at most roundoff_factor * tolerance, the solve ends
   // as kConverged and says so in its message; 0 turns this off (such a solve ends kDampingTooSmall).
   double roundoff_factor = 100.0;
+  // A rejected trial is followed by lambda = max(min(mu', lambda / 2), min_reduction * lambda): at
+  // most this factor shorter (mu' alone can be orders of magnitude too small). 0: Deuflhard's rule.
+  double min_reduction = 0.1;
   // The scaling weight of an unknown is at least this fraction of the largest |z| of its group
   // (NonlinearSystem::ScalingGroups: a state or costate over the mesh). Without it a state that
   // crosses zero somewhere is measured there against its absolute threshold, and the monotonicity
