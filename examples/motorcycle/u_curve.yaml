@@ -33,9 +33,11 @@
 # motion at 0) frees it except the speed and the longitudinal force (the paper keeps the longitudinal
 # force fixed); fix_u = 0 frees the speed too. The final motion is free but for the roll (see below).
 # One plugin for both cases: examples/motorcycle/README.md, u_curve_cases.py (results there).
+# ring.yaml is this model on the embedded circuit: it differs only in the lines marked "# U-curve"
+# (tests/laps laps_models_agree checks that).
 name: motorcycle_u_curve
 independent: s
-domain: [0, 257.07963267948966]
+domain: [0, 257.07963267948966]   # U-curve
 constants:
   m: 240          # kg
   Ix: 18          # kg m^2, roll inertia about the centre of mass
@@ -52,7 +54,7 @@ constants:
   delta_rate: 1.5 # rad/s
   Fx_rate: 20000  # N/s (assumed)
   brake_front: 0.7
-  u0: 20          # m/s, the speed at the start (both cases)
+  u0: 20          # m/s, the speed at the start (both cases)   # U-curve
   margin: 0.3     # m, the contact line stays this far inside the edges
   w_time: 1
   w_track: 0
@@ -113,7 +115,7 @@ boundary:
   final: {phi: 0, omega: 0}
 guess:
   states: {u: u0, Fx: cD*u0^2}
-mesh: {intervals: 500}
+mesh: {intervals: 500}   # U-curve
 continuation:
   - name: leave the centre line
     blend: {w_time: [0, 1], w_track: [1e-2, 1e-6], adherence_front_tolerance: [0.1, 0.1], adherence_rear_tolerance: [0.1, 0.1], road_tolerance: [0.1, 0.1], jdelta_epsilon: [1e-2, 1e-2], jF_epsilon: [1e-2, 1e-2]}

@@ -2,7 +2,7 @@
 """End-to-end tests of the point-mass lap models (examples/laps/), run by ctest (tests/laps/CMakeLists.txt).
 
   lap_tests.py export   WORK                      costate track export of costate_ring into WORK/ring
-  lap_tests.py agree    WORK                      the open and the periodic model files are one model
+  lap_tests.py agree    WORK                      the open and the periodic lap files, the U-curve and the ring motorcycle, are one model each
   lap_tests.py qss      WORK MODEL [--mesh N]      solve from the naive start, then qss_check.py (1 %)
   lap_tests.py ordering WORK MODEL [--mesh N]      more grip / more power never slower, heavier / more drag never faster
   lap_tests.py sensitivity WORK MODEL [--mesh N]   summary.json's dJ/dc against central differences (1e-3)
@@ -72,24 +72,27 @@ def cmd_export(args):
     return rc
 
 
-def model_body(name, marker):
+def model_body(name, marker, folder='laps'):
     """The model file from its name: line on, without the name and the lines ending in MARKER."""
-    lines = open(model_path(name)).read().split('\n')
+    lines = open(os.path.join(ROOT, 'examples', folder, name + '.yaml')).read().split('\n')
     start = next(i for i, line in enumerate(lines) if line.startswith('name:'))
     return [line for line in lines[start + 1:] if not line.rstrip().endswith(marker)]
 
 
 def cmd_agree(args):
-    a = model_body('point_mass_ring', '# open lap')
-    b = model_body('point_mass_ring_cyclic', '# periodic lap')
-    if a != b:
-        import difflib
-        print('\n'.join(difflib.unified_diff(a, b, 'point_mass_ring.yaml', 'point_mass_ring_cyclic.yaml', lineterm='')))
-        print('0 passed, 1 failed')
-        return 1
-    print('the two lap models agree but for their boundary lines (%d lines compared)' % len(a))
-    print('1 passed, 0 failed')
-    return 0
+    pairs = [(('point_mass_ring', '# open lap', 'laps'), ('point_mass_ring_cyclic', '# periodic lap', 'laps')),
+             (('u_curve', '# U-curve', 'motorcycle'), ('ring', '# ring', 'motorcycle'))]
+    failed = 0
+    for first, second in pairs:
+        a, b = model_body(*first), model_body(*second)
+        if a != b:
+            import difflib
+            print('\n'.join(difflib.unified_diff(a, b, first[0] + '.yaml', second[0] + '.yaml', lineterm='')))
+            failed += 1
+        else:
+            print('%s.yaml and %s.yaml agree but for their marked lines (%d lines compared)' % (first[0], second[0], len(a)))
+    print('%d passed, %d failed' % (len(pairs) - failed, failed))
+    return 1 if failed else 0
 
 
 def cmd_qss(args):
