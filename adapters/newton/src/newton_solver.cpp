@@ -507,16 +507,11 @@ NewtonSummary NewtonSolver::Solve(NonlinearSystem& system, double* z_out) {
     NewtonIterationRecord record;
     record.iteration = k;
 
-    // Scaling weights w_i = max(threshold_i, (|z_i^k| + |z_i^{k-1}|) / 2, group_scaling * max |z| of
-    // the group): the norm follows the size of the unknowns, so "1e-10" is relative wherever an
-    // unknown is above its threshold, and a zero crossing is measured against its state's size.
-    if (opt.group_scaling > 0.0) {
-      std::fill(group_max.begin(), group_max.end(), 0.0);
-      for (int i = 0; i < n; ++i) group_max[group[i]] = std::max(group_max[group[i]], std::fabs(z[i]));
-    }
+    // Scaling weights w_i = max(threshold_i, (|z_i^k| + |z_i^{k-1}|) / 2): the norm follows the size
+    // of the unknowns, so "1e-10" is relative wherever an unknown is above its threshold (and see
+    // the group scaling below, once dZ is known).
     for (int i = 0; i < n; ++i) {
       weight[i] = std::max(threshold[i], 0.5 * (std::fabs(z[i]) + std::fabs(z_previous[i])));
-      if (opt.group_scaling > 0.0) weight[i] = std::max(weight[i], opt.group_scaling * group_max[group[i]]);
     }
 
     // ---- Jacobian J_k, factorised once for the Newton and all simplified corrections.
@@ -569,11 +564,13 @@ NewtonSummary NewtonSolver::Solve(NonlinearSystem& system, double* z_out) {
                                                          FormatDouble(linear_solver_->statistics().last_rcond) +
                                                          ")");
     }
-    // A group that is still zero (the costates of a first guess) has no size of its own yet: the
-    // Newton iterate z + dZ says what size it is about to have, so that scales it too.
+    // Group scaling: w_i >= group_scaling * the largest |z| or |z + dZ| of its group, so a zero
+    // crossing is measured against its state's size; a group still zero (the costates of a first
+    // guess) has no size of its own yet, and the Newton iterate z + dZ says what it is about to be.
     if (opt.group_scaling > 0.0) {
       std::fill(group_max.begin(), group_max.end(), 0.0);
-      for (int i = 0; i < n; ++i) group_max[group[i]] = std::max(group_max[group[i]], std::fabs(z[i] + dz[i]));
+      for (int i = 0; i < n; ++i)
+        group_max[group[i]] = std::max({group_max[group[i]], std::fabs(z[i]), std::fabs(z[i] + dz[i])});
       for (int i = 0; i < n; ++i) weight[i] = std::max(weight[i], opt.group_scaling * group_max[group[i]]);
     }
     const double norm_dz = ScaledNorm(dz, weight);
