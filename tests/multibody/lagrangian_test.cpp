@@ -200,7 +200,6 @@ ChainComparison CompareChain(const std::string& minimal_model, const std::string
     // Angle of each rod from the natural solution against the minimal one, and the rod lengths.
     const std::vector<double> zm_mapped = NaturalFromMinimal(chain, minimal, zm, natural);
     out.angle_error = out.length_error = 0.0;
-    const int nn = pn.NumStates();
     auto index = [&](const std::string& name) {
       const auto& names = pn.StateNames();
       return static_cast<int>(std::find(names.begin(), names.end(), name) - names.begin());
@@ -217,7 +216,6 @@ ChainComparison CompareChain(const std::string& minimal_model, const std::string
         ax = a[ix], ay = a[iy], bx = b[ix], by = b[iy];
       }
     }
-    (void)nn;
   }
   return out;
 }
