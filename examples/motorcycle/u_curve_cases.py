@@ -15,7 +15,9 @@ solve results), OUTDIR/u_curve.json (the figures below) and OUTDIR/u_curve_*.png
 exit code is 1 unless: both converged to a scaled residual <= 1e-10; case 2 is not slower; case 2
 starts nearer the right edge; case 1 counter-steers (steers right, then leans left) before the curve;
 in the middle of the arc the roll is within 0.05 rad of the steady lean atan(u Omega / g) (the speed
-still changes there, so the balance is not exact).
+still changes there, so the balance is not exact); summary.json's dT/dc for the mass, the grip and the
+power agree with central differences (relative step 1e-3, two solves each warm-started from case 1)
+to 1e-3; more grip and more power are never slower, more mass never faster.
 """
 import argparse
 import csv
@@ -159,6 +161,34 @@ def main():
         right_steer, result['case2_most_right_steer_before_the_curve']))
     print('mid-arc roll against the steady lean atan(u Omega / g): within %.4f rad' % balance)
 
+    # Sensitivities of the case-1 time to mass, grip and power (summary.json's dJ/dc) against central
+    # differences of two solves warm-started from case 1, and the orderings physics demands.
+    summary1 = json.load(open(os.path.join(case1, 'summary.json')))
+    result['sensitivity'] = {}
+    for name, value in (('m', 240.0), ('mu', 1.2), ('P', 50000.0)):
+        delta = 1e-3 * value
+        times = []
+        for sign in (1, -1):
+            out = os.path.join(args.outdir, 'sensitivity_%s_%s' % (name, 'up' if sign > 0 else 'down'))
+            run(common + ['-o', out, '--no-continuation', '--guess', os.path.join(case1, 'solution.csv'),
+                          '--set', '%s=%r' % (name, value + sign * delta)])
+            summary = json.load(open(os.path.join(out, 'summary.json')))
+            if summary['status'] != 'converged':
+                failures.append('%s %+g: %s' % (name, sign * delta, summary['message']))
+            times.append(summary['objective']['total'])
+        result['sensitivity'][name] = {'adjoint': summary1['sensitivity_dJ_dc'][name],
+                                       'central_difference': (times[0] - times[1]) / (2 * delta),
+                                       'time_up': times[0], 'time_down': times[1]}
+    if failures:
+        print('\n'.join(failures))
+        sys.exit(1)
+    for name, r in result['sensitivity'].items():
+        print('dT/d%s: adjoint %.6e, central difference %.6e (relative gap %.1e); T(+) %.6f, T(-) %.6f' % (
+            name, r['adjoint'], r['central_difference'], abs(r['adjoint'] - r['central_difference']) /
+            abs(r['central_difference']), r['time_up'], r['time_down']))
+    with open(os.path.join(args.outdir, 'u_curve.json'), 'w') as f:
+        json.dump(result, f, indent=2)
+
     if not args.no_plots:
         plot(args.outdir, road, sols)
     if args.check:
@@ -169,6 +199,12 @@ def main():
              'case 1 steers right (counter-steer) before leaning left into the curve'),
             (balance < 0.05, 'mid-arc roll within 0.05 rad of the steady lean atan(u Omega / g)'),
         ]
+        sens = result['sensitivity']
+        checks += [(abs(r['adjoint'] - r['central_difference']) <= 1e-3 * abs(r['central_difference']),
+                    'dT/d%s from summary.json within 1e-3 of central differences' % name) for name, r in sens.items()]
+        checks += [(sens['mu']['time_up'] <= sens['mu']['time_down'], 'more grip is never slower'),
+                   (sens['P']['time_up'] <= sens['P']['time_down'], 'more power is never slower'),
+                   (sens['m']['time_up'] >= sens['m']['time_down'], 'more mass is never faster')]
         bad = [what for ok, what in checks if not ok]
         for what in bad:
             print('FAIL:', what)
