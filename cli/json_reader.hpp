@@ -178,4 +178,24 @@ inline std::vector<double> ParametersFromSummary(const Json& summary, const std:
   return rho;
 }
 
+// The model file of a solve and its hash, from OUTDIR/summary.json ("model": {"file", "hash"}),
+// or `explicit_model` (--model) when given. Throws InputError when there is no file or it is missing.
+inline std::string ModelFileFromSummary(const Json& summary, const std::filesystem::path& summary_path,
+                                        const std::string& explicit_model, std::string* summary_hash) {
+  const Json* model = summary.Find("model");
+  if (const Json* hash = model ? model->Find("hash") : nullptr; hash && hash->type == Json::Type::kString)
+    *summary_hash = hash->string;
+  std::string model_file = explicit_model;
+  if (model_file.empty()) {
+    const Json* file = model ? model->Find("file") : nullptr;
+    if (!file || file->type != Json::Type::kString)
+      throw InputError(summary_path.string() + ": no model.file (give the model with --model FILE)");
+    model_file = file->string;
+  }
+  if (!std::filesystem::exists(model_file))
+    throw InputError("model file " + model_file + " (from " + (explicit_model.empty() ? summary_path.string() : "--model") +
+                     ") does not exist; run from the directory of the solve or give --model FILE");
+  return model_file;
+}
+
 }  // namespace costate::cli

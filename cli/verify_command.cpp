@@ -140,19 +140,7 @@ int Verify(const std::vector<std::string>& raw_args) {
       if (!fs::exists(p)) throw InputError(p.string() + " does not exist (run costate solve -o " + outdir.string() + " first)");
     const Json summary = ReadJsonFile(summary_path);
     if (summary.type != Json::Type::kObject) throw InputError(summary_path.string() + ": not a JSON object");
-    const Json* model = summary.Find("model");
-    const Json* file = model ? model->Find("file") : nullptr;
-    if (const Json* hash = model ? model->Find("hash") : nullptr; hash && hash->type == Json::Type::kString)
-      summary_hash = hash->string;
-    model_file = args.model;
-    if (model_file.empty()) {
-      if (!file || file->type != Json::Type::kString)
-        throw InputError(summary_path.string() + ": no model.file (give the model with --model FILE)");
-      model_file = file->string;
-    }
-    if (!fs::exists(model_file))
-      throw InputError("model file " + model_file + " (from " + (args.model.empty() ? summary_path.string() : "--model") +
-                       ") does not exist; run from the directory of the solve or give --model FILE");
+    model_file = ModelFileFromSummary(summary, summary_path, args.model, &summary_hash);
     const symbolic::ModelSettings settings = symbolic::ReadSettings(model_file);
     symbolic::BuildOptions build_options;
     build_options.cache_dir = args.cache;
