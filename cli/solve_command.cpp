@@ -65,6 +65,7 @@ struct SolveArgs {
   std::vector<std::pair<std::string, std::string>> solver_options;  // --solver-option NAME=VALUE, in order
   std::vector<ContinuationParameter> continuation;
   bool no_continuation = false;
+  std::vector<std::pair<std::string, std::string>> continuation_options;  // --continuation-option NAME=VALUE
   bool restricted = false;
   std::vector<std::string> verify;  // "shooting", "direct": run `costate verify` after the solve
   std::string output;
@@ -74,6 +75,31 @@ struct SolveArgs {
 };
 
 [[noreturn]] void BadArgument(const std::string& message) { throw InputError(message); }
+
+// --continuation-option NAME=VALUE: the step control of RunContinuation (continuation.hpp).
+void SetContinuationOption(ContinuationOptions* options, const std::string& name, const std::string& text) {
+  const double v = ParseNumber(text, "--continuation-option " + name);
+  std::map<std::string, double*> reals = {{"initial_step", &options->initial_step},
+                                          {"min_step", &options->min_step},
+                                          {"max_step", &options->max_step},
+                                          {"growth_factor", &options->growth_factor},
+                                          {"reduction_factor", &options->reduction_factor}};
+  std::map<std::string, int*> integers = {{"quick_iterations", &options->quick_iterations},
+                                          {"max_solves", &options->max_solves}};
+  if (auto it = reals.find(name); it != reals.end()) {
+    *it->second = v;
+  } else if (auto jt = integers.find(name); jt != integers.end()) {
+    if (v != std::floor(v)) BadArgument("--continuation-option " + name + " needs an integer, got '" + text + "'");
+    *jt->second = static_cast<int>(v);
+  } else {
+    std::string names;
+    for (const auto& entry : reals) names += (names.empty() ? "" : ", ") + entry.first;
+    for (const auto& entry : integers) names += ", " + entry.first;
+    BadArgument("unknown --continuation-option '" + name + "' (one of: " + names + ")");
+  }
+  std::string why;
+  if (!options->IsValid(&why)) BadArgument("--continuation-option " + name + "=" + text + ": " + why);
+}
 
 std::pair<std::string, std::string> SplitAssignment(const std::string& text, const std::string& option) {
   auto eq = text.find('=');
@@ -126,6 +152,8 @@ SolveArgs ParseSolveArgs(const std::vector<std::string>& args) {
       p.end = ParseNumber(range.substr(colon + 1), "--continuation end");
       if (p.start > 0 && p.end > 0 && std::max(p.start, p.end) >= 10 * std::min(p.start, p.end)) p.blend = Blend::kGeometric;
       a.continuation.push_back(p);
+    } else if (arg == "--continuation-option") {
+      a.continuation_options.push_back(SplitAssignment(value(), "--continuation-option"));
     } else if (arg == "--no-continuation") {
       a.no_continuation = true;
     } else if (arg == "--restricted") {
@@ -272,7 +300,12 @@ int Solve(const std::vector<std::string>& raw_args) {
       data.emplace(name, DataTable::FromCsv(spec.first, options));
     }
 
-    Mesh mesh = Mesh::Build(ToMeshSpec(settings.mesh, args.mesh), problem.MeshBegin(), problem.MeshEnd());
+    // `domain: [0, L]`: the mesh ends at L's value, --set L=... included (an unknown --set name is
+    // reported by SetConstant below).
+    std::vector<double> constants = problem.DefaultConstants();
+    for (const auto& [name, value] : args.set)
+      if (const int i = problem.FindConstant(name); i >= 0) constants[i] = value;
+    Mesh mesh = Mesh::Build(ToMeshSpec(settings.mesh, args.mesh), problem.MeshBegin(), problem.MeshEnd(constants));
     // The direct transcription (--guess direct, --solver ipopt) needs the tables the Discretisation keeps.
     const bool direct = args.guess == "direct" || args.solver == "ipopt";
     const Discretisation::DataTables direct_data = direct ? data : Discretisation::DataTables();
@@ -357,6 +390,7 @@ int Solve(const std::vector<std::string>& raw_args) {
   ContinuationSummary continuation;
   if (!phases.empty()) {
     ContinuationOptions copt;
+    for (const auto& [name, value] : args.continuation_options) SetContinuationOption(&copt, name, value);
     copt.print_level = 1;
     copt.log = &log;
     ContinuationCallbacks callbacks;

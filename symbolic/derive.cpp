@@ -174,7 +174,7 @@ void DeriveConditions(Ocp& ocp) {
     atN[ocp.d[k]] = ocp.dN[k];
   }
   at0[ocp.z] = ocp.free_final ? 0.0 : ocp.z_initial;
-  atN[ocp.z] = ocp.free_final ? 1.0 : ocp.z_final;
+  atN[ocp.z] = ocp.free_final ? GiNaC::ex(1.0) : ocp.ZFinal();
   std::vector<ex> nu0(n, 0), nuN(n, 0);  // the eliminated multipliers: nu_i and -nu_f
   for (int k = 0; k < n; ++k) {
     for (int i = 0; i < n; ++i) {

@@ -453,7 +453,9 @@ GeneratedSources Emitter::Emit() {
         << "  m.n_states = " << o.n() << ";\n  m.n_controls = " << o.m() << ";\n  m.n_params = " << o.r()
         << ";\n  m.n_constants = " << o.c.size() << ";\n  m.n_data = " << o.d.size() << ";\n"
         << "  m.free_final = " << (o.free_final ? 1 : 0) << ";\n  m.z_initial = " << Literal(o.z_initial)
-        << ";\n  m.z_final = " << Literal(o.z_final) << ";\n  m.control_mode = " << mode << ";\n"
+         << ";\n  m.z_final = " << Literal(o.z_final) << ";\n  m.control_mode = " << mode << ";\n"
+        << "  m.domain_constant_given = " << (o.domain_constant >= 0 ? 1 : 0) << ";\n  m.domain_constant = "
+        << std::max(o.domain_constant, 0) << ";\n"
         << table.str() << "  return m;\n}\n}  // namespace\n\n"
         << "extern \"C\" __attribute__((visibility(\"default\"))) const costate_model* costate_model_entry_v1(void) {\n"
         << "  static const costate_model model = MakeModel();\n  return &model;\n}\n";

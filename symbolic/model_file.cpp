@@ -8,6 +8,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdint>
 #include <fstream>
@@ -434,7 +435,17 @@ Ocp ParseModel(const std::string& path) {
     if (!f["guess"]) reader.Fail(f, "the free final value '" + free_name + "' needs a guess: {free: " + free_name + ", guess: VALUE}");
     ocp.z_final = reader.Number(f["guess"], "guess");
     ocp.free_final = true;
+  } else if (auto named = std::find(ocp.constant_names.begin(), ocp.constant_names.end(),
+                                     domain[1].IsScalar() ? domain[1].Scalar() : std::string());
+             named != ocp.constant_names.end()) {
+    // `domain: [0, L]`: the end is a run-time constant (a road's length: costate solve --set L=...).
+    ocp.domain_constant = static_cast<int>(named - ocp.constant_names.begin());
+    ocp.z_final = ocp.constant_defaults[ocp.domain_constant];
   } else {
+    if (domain[1].IsScalar() && !domain[1].Scalar().empty() &&
+        (std::isalpha(static_cast<unsigned char>(domain[1].Scalar()[0])) || domain[1].Scalar()[0] == '_'))
+      reader.Fail(domain[1], "the final value of the domain '" + domain[1].Scalar() +
+                                 "' is neither a number nor a constant declared under 'constants:'");
     ocp.z_final = reader.Number(domain[1], "the final value of the domain");
   }
   if (!(ocp.z_final > ocp.z_initial)) reader.Fail(domain, "the domain must have final > initial");
@@ -949,7 +960,7 @@ Ocp ParseModel(const std::string& path) {
   for (int i = 0; i < n; ++i) {
     // Default: the straight line between fixed ends, else the fixed end, else zero.
     bool fi = !fixed_initial[i].is_equal(GiNaC::ex()), ff = !fixed_final[i].is_equal(GiNaC::ex());
-    ex frac = (expander.z_original - ocp.z_initial) / (ocp.z_final - ocp.z_initial);
+    ex frac = (expander.z_original - ocp.z_initial) / (ocp.ZFinal() - ocp.z_initial);
     if (fi && ff) xg[i] = fixed_initial[i] + (fixed_final[i] - fixed_initial[i]) * frac;
     else if (fi) xg[i] = fixed_initial[i];
     else if (ff) xg[i] = fixed_final[i];
@@ -1022,7 +1033,7 @@ Ocp ParseModel(const std::string& path) {
   ocp.lagrange = (scale * (lagrange + penalty)).subs(z_map);
   ocp.penalty = (scale * penalty).subs(z_map);
   ocp.q_initial = endpoint("initial", ocp.x0, ocp.d0, ocp.z_initial);
-  ocp.q_final = endpoint("final", ocp.xN, ocp.dN, ocp.free_final ? ex(ocp.xN[n - 1]) : ex(ocp.z_final));
+  ocp.q_final = endpoint("final", ocp.xN, ocp.dN, ocp.free_final ? ex(ocp.xN[n - 1]) : ocp.ZFinal());
 
   ocp.u_lower.assign(ocp.m(), -ocp.infinity);
   ocp.u_upper.assign(ocp.m(), ocp.infinity);

@@ -1,12 +1,13 @@
 #!/usr/bin/python3
-"""Plots of a motorcycle lap (like the seed paper's figures 7 and 8, plus roll and steering): the line
-on the track map coloured by speed, and speed, roll and steering angle against distance.
+"""Plots of a motorcycle or car lap (like the seed paper's figures 7 and 8, plus roll and steering): the
+line on the track map coloured by speed, and speed, roll (motorcycle) or side slip v/u (car) and
+steering angle against distance.
 
   plot_lap.py OUTDIR ROADDIR [-o OUTDIR/lap.png]
 
-OUTDIR is a `costate solve` result of examples/motorcycle/ring.yaml (or u_curve.yaml), ROADDIR the
+OUTDIR is a `costate solve` result of examples/motorcycle/*.yaml or examples/car/*.yaml, ROADDIR the
 folder that `costate track export` wrote (road.csv: s, x, y, psi, ... and the edges). Prints the lap
-time, the top and lowest speed and the largest lean.
+time, the top and lowest speed and the largest lean (or side slip).
 """
 import argparse
 import bisect
@@ -60,10 +61,15 @@ def main():
     ax.set_aspect('equal')
     ax.set_title('%s: %.3f s, %d intervals' % (summary['model']['name'], summary['objective']['total'],
                                               summary['mesh']['intervals']))
-    for k, (key, label, scale) in enumerate((('u', 'speed u [m/s]', 1.0), ('phi', 'roll [deg]', 180 / math.pi),
-                                            ('delta', 'steering [deg]', 180 / math.pi))):
+    deg = 180 / math.pi
+    if 'phi' in sol:
+        second = ('roll [deg]', [p * deg for p in sol['phi']], 'largest lean')
+    else:
+        second = ('side slip v/u [deg]', [math.atan2(v, u) * deg for v, u in zip(sol['v'], sol['u'])], 'largest side slip')
+    panels = (('speed u [m/s]', speed), second[:2], ('steering [deg]', [d * deg for d in sol['delta']]))
+    for k, (label, values) in enumerate(panels):
         axis = fig.add_axes([0.06, 0.28 - 0.12 * k, 0.9, 0.1])
-        axis.plot(sol['s'], [v * scale for v in sol[key]], lw=0.8)
+        axis.plot(sol['s'], values, lw=0.8)
         axis.set_ylabel(label)
         axis.grid(True, lw=0.3)
         if k == 2:
@@ -72,8 +78,8 @@ def main():
             axis.set_xticklabels([])
     out = args.output or os.path.join(args.outdir, 'lap.png')
     fig.savefig(out, dpi=110)
-    print('lap time %.3f s; speed %.1f .. %.1f m/s; largest lean %.1f deg; plot %s' % (
-        summary['objective']['total'], min(speed), max(speed), max(abs(p) for p in sol['phi']) * 180 / math.pi, out))
+    print('lap time %.3f s; speed %.1f .. %.1f m/s; %s %.1f deg; plot %s' % (
+        summary['objective']['total'], min(speed), max(speed), second[2], max(abs(p) for p in second[1]), out))
 
 
 if __name__ == '__main__':

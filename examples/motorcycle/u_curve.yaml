@@ -37,8 +37,9 @@
 # (tests/laps laps_models_agree checks that).
 name: motorcycle_u_curve
 independent: s
-domain: [0, 257.07963267948966]   # U-curve
+domain: [0, L]
 constants:
+  L: 257.07963267948966   # m, the road's length   # U-curve
   m: 240          # kg
   Ix: 18          # kg m^2, roll inertia about the centre of mass
   Iz: 48          # kg m^2, yaw inertia
@@ -100,19 +101,19 @@ constraints:
   steering: {expr: delta, min: -0.7, max: 0.7, penalty: exterior, epsilon: 1e-3, tolerance: 1e-2}
   road: {expr: n, min: margin - wR(s), max: wL(s) - margin, penalty: exterior, epsilon: 1e-2, tolerance: 0.01}
 boundary:
-  initial:
-    n: {value: 0, switch: fix_n}
-    alpha: {value: 0, switch: fix_alpha}
-    u: {value: u0, switch: fix_u}
-    v: {value: 0, switch: fix_v}
-    Omega: {value: 0, switch: fix_Omega}
-    phi: {value: 0, switch: fix_phi}
-    omega: {value: 0, switch: fix_omega}
-    delta: {value: 0, switch: fix_delta}
-    Fx: cD*u0^2
-  # The roll is an inverted pendulum (unstable): a free final roll lets the motorcycle fall over
-  # past the end of the road, so it ends upright; everything else is free there.
-  final: {phi: 0, omega: 0}
+  initial:   # open lap
+    n: {value: 0, switch: fix_n}   # open lap
+    alpha: {value: 0, switch: fix_alpha}   # open lap
+    u: {value: u0, switch: fix_u}   # open lap
+    v: {value: 0, switch: fix_v}   # open lap
+    Omega: {value: 0, switch: fix_Omega}   # open lap
+    phi: {value: 0, switch: fix_phi}   # open lap
+    omega: {value: 0, switch: fix_omega}   # open lap
+    delta: {value: 0, switch: fix_delta}   # open lap
+    Fx: cD*u0^2   # open lap
+  # The roll is an inverted pendulum (unstable): a free final roll lets the motorcycle fall over   # open lap
+  # past the end of the road, so it ends upright; everything else is free there.   # open lap
+  final: {phi: 0, omega: 0}   # open lap
 guess:
   states: {u: u0, Fx: cD*u0^2}
 mesh: {intervals: 500}   # U-curve

@@ -7,8 +7,9 @@ its figures 3 to 6 (trajectory on the road, lateral velocity, roll, steering; bo
 
   case 1  the initial motion fixed (the model's defaults): the file's continuation from the naive
           start (centre line, constant speed, zero costates)
-  case 2  the initial motion free except the speed and the longitudinal force: every switch fix_*
-          of the lateral motion at 0, Newton from the case-1 optimum (no continuation)
+  case 2  the initial motion free except the speed and the longitudinal force: the switches fix_*
+          of the lateral motion set to 0 one at a time (fix_n first), each a Newton solve from the
+          last, the first from the case-1 optimum
 
 Writes OUTDIR/road (costate track export of embedded:u_curve), OUTDIR/case1, OUTDIR/case2 (costate
 solve results), OUTDIR/u_curve.json (the figures below) and OUTDIR/u_curve_*.png. With --check the
@@ -106,8 +107,18 @@ def main():
     case1, case2 = os.path.join(args.outdir, 'case1'), os.path.join(args.outdir, 'case2')
     common = [costate, 'solve', MODEL] + data + ['--mesh', str(args.mesh), '--force', '--quiet']
     run(common + ['-o', case1])
-    free = sum((['--set', name + '=0'] for name in LATERAL_SWITCHES), [])
-    run(common + ['-o', case2, '--no-continuation', '--guess', os.path.join(case1, 'solution.csv')] + free)
+    # Case 2 from case 1, its conditions released one at a time (each solve from the last): released
+    # all at once, Newton's path from case 1 is so long that its outcome turns on round-off.
+    free, guess, case2_iterations = [], case1, 0
+    for name in LATERAL_SWITCHES:
+        free += ['--set', name + '=0']
+        out = case2 if name == LATERAL_SWITCHES[-1] else os.path.join(args.outdir, 'case2_release_' + name)
+        run(common + ['-o', out, '--no-continuation', '--guess', os.path.join(guess, 'solution.csv')] + free)
+        released = json.load(open(os.path.join(out, 'summary.json')))
+        case2_iterations += released['total_iterations']
+        if released['status'] != 'converged':
+            sys.exit('case 2: releasing %s did not converge: %s' % (name, released['message']))
+        guess = out
 
     kappa = table(os.path.join(road, 'kappa.csv'))
     result = {'mesh': args.mesh}
@@ -124,7 +135,8 @@ def main():
         for step in summary.get('continuation', []):
             iterations[step['phase']] = iterations.get(step['phase'], 0) + step['iterations']
         result[name] = {'status': summary['status'], 'time': summary['objective']['total'],
-                        'penalty': summary['objective']['penalty'], 'iterations': summary['total_iterations'],
+                        'penalty': summary['objective']['penalty'],
+                        'iterations': summary['total_iterations'] if name == 'case1' else case2_iterations,
                         'iterations_per_phase': iterations, 'scaled_residual': residual,
                         'solve_seconds': summary['timings_seconds']['solve'],
                         'n0': sols[name]['n'][0], 'phi0': sols[name]['phi'][0], 'v0': sols[name]['v'][0]}

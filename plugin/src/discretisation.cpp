@@ -97,8 +97,10 @@ Discretisation::Discretisation(Problem problem, Mesh mesh, DataTables data, Disc
   const int intervals = mesh_.Intervals();
   size_ = ny_ * (intervals + 1) + r_;
   constants_ = problem_.DefaultConstants();
+  // With `domain: [0, L]` the mesh says how long the domain is, and L takes its end.
+  if (problem_.DomainConstant() >= 0) constants_[problem_.DomainConstant()] = mesh_.End();
 
-  const double begin = problem_.MeshBegin(), end = problem_.MeshEnd();
+  const double begin = problem_.MeshBegin(), end = problem_.MeshEnd(constants_);
   const double tol = 1e-12 * std::max({std::fabs(begin), std::fabs(end), end - begin});
   if (std::fabs(mesh_.Begin() - begin) > tol || std::fabs(mesh_.End() - end) > tol)
     throw InputError("the mesh spans [" + Num(mesh_.Begin()) + ", " + Num(mesh_.End()) + "] but model '" +
@@ -439,6 +441,11 @@ void Discretisation::SetConstant(int index, double value) {
     throw std::out_of_range("SetConstant: index " + std::to_string(index) + " of " + std::to_string(nc_) + " constants");
   if (!std::isfinite(value))
     throw InputError("constant '" + problem_.Constants()[index].name + "' must be finite (got " + Num(value) + ")");
+  if (index == problem_.DomainConstant() &&
+      std::fabs(value - mesh_.End()) > 1e-12 * std::max(std::fabs(value), std::fabs(mesh_.End())))
+    throw InputError("constant '" + problem_.Constants()[index].name + "' is the end of the domain, " + Num(mesh_.End()) +
+                     " on this mesh: it is set before the mesh is built (costate solve --set " +
+                     problem_.Constants()[index].name + "=" + Num(value) + "), not afterwards (got " + Num(value) + ")");
   constants_[index] = value;
 }
 
@@ -450,7 +457,10 @@ void Discretisation::SetConstants(const std::vector<double>& values) {
   for (int i = 0; i < nc_; ++i) SetConstant(i, values[i]);
 }
 
-void Discretisation::ResetConstants() { constants_ = problem_.DefaultConstants(); }
+void Discretisation::ResetConstants() {
+  constants_ = problem_.DefaultConstants();
+  if (problem_.DomainConstant() >= 0) constants_[problem_.DomainConstant()] = mesh_.End();
+}
 
 void Discretisation::SetData(const std::string& name, DataTable table) {
   problem_.DataIndex(name);  // throws with "did you mean"
@@ -1127,6 +1137,8 @@ EvalStatus Discretisation::Sensitivity(const double* z, std::vector<double>* dj_
   EvalStatus st = CheckOutput(rc, ws.out.data(), nc_, "eval_dq_dc", namer, [] { return std::string(" at the boundary"); });
   if (!st.ok()) return st;
   for (int j = 0; j < nc_; ++j) (*dj_dc)[j] += ws.out[j];
+  // The domain's end moves the mesh, which dH/dc does not see: no value rather than a wrong one.
+  if (problem_.DomainConstant() >= 0) (*dj_dc)[problem_.DomainConstant()] = kNaN;
   return {};
 }
 

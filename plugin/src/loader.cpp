@@ -79,6 +79,12 @@ void ValidateModel(const costate_model& model, const std::string& origin) {
   if (model.independent == nullptr || model.independent[0] == '\0') Reject(origin, "has no independent variable name");
   if (!(model.z_final > model.z_initial))
     Reject(origin, "has an empty domain [" + std::to_string(model.z_initial) + ", " + std::to_string(model.z_final) + "]");
+  if (model.domain_constant_given != 0 &&
+      (model.domain_constant_given != 1 || model.free_final != 0 || model.domain_constant < 0 ||
+       model.domain_constant >= model.n_constants))
+    Reject(origin, "has domain_constant_given = " + std::to_string(model.domain_constant_given) +
+                       " with domain_constant " + std::to_string(model.domain_constant) + " of " +
+                       std::to_string(model.n_constants) + " constants (a fixed domain's end constant expected)");
   if (model.free_final != 0 && model.free_final != 1)
     Reject(origin, "has free_final = " + std::to_string(model.free_final) + " (0 or 1 expected)");
 

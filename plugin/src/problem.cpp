@@ -91,6 +91,7 @@ Problem::Problem(std::shared_ptr<const Plugin> plugin) : plugin_(std::move(plugi
   free_final_ = m.free_final != 0;
   z_initial_ = m.z_initial;
   z_final_ = m.z_final;
+  domain_constant_ = m.domain_constant_given ? m.domain_constant : -1;
   control_mode_ = m.control_mode == COSTATE_CONTROLS_CLOSED_FORM ? ControlMode::kClosedForm
                   : m.control_mode == COSTATE_CONTROLS_NEWTON    ? ControlMode::kNewton
                                                                  : ControlMode::kNone;
@@ -124,6 +125,14 @@ std::vector<double> Problem::DefaultConstants() const {
   std::vector<double> out;
   for (const ConstantInfo& c : constants_) out.push_back(c.default_value);
   return out;
+}
+
+double Problem::MeshEnd(const std::vector<double>& constants) const {
+  if (domain_constant_ < 0) return MeshEnd();
+  if (static_cast<int>(constants.size()) != NumConstants())
+    throw std::invalid_argument("Problem::MeshEnd: expected " + std::to_string(NumConstants()) + " constants, got " +
+                                std::to_string(constants.size()));
+  return constants[domain_constant_];
 }
 
 int Problem::FindConstant(const std::string& name) const {

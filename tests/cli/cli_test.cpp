@@ -4,6 +4,7 @@
 
 #include <sys/wait.h>
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -130,6 +131,46 @@ TEST_CASE("solve --verify shooting and direct run both checks on the written fil
   CHECK(fs::exists(fs::path(Out("verified")) / "verify_shooting.json"));
   CHECK(fs::exists(fs::path(Out("verified")) / "verify_direct.json"));
   CHECK(Costate("solve " + Example("hager") + " -o " + Out("verified") + " --force --verify sideways").code == 2);
+}
+
+TEST_CASE("solve: a domain ending at a constant L takes its length from L at run time", "[cli]") {
+  // min 1/2 integral (x^2 + u^2), x' = u, x(0) = 1, x(L) free: J = tanh(L) / 2 (Riccati P = tanh(L - t)).
+  const std::string model = WriteModel("domain_constant", R"(name: domain_constant
+independent: t
+domain: [0, L]
+constants: {L: 1}
+states: [x]
+controls: [u]
+dynamics:
+  ode: {x: u}
+cost: {lagrange: (x^2 + u^2)/2}
+boundary:
+  initial: {x: 1}
+mesh: {intervals: 200}
+)");
+  fs::remove_all(Out("domain_constant"));
+  Run r = Costate("solve " + model + " --set L=2 -o " + Out("domain_constant") + " --quiet --verify shooting --verify direct");
+  INFO(r.output);
+  REQUIRE(r.code == 0);
+  const std::string summary = Slurp(fs::path(Out("domain_constant")) / "summary.json");
+  const auto at = summary.find("\"total\": ");
+  REQUIRE(at != std::string::npos);
+  CHECK(std::stod(summary.substr(at + 9)) == Approx(std::tanh(2.0) / 2).epsilon(1e-4));
+  const std::string csv = Slurp(fs::path(Out("domain_constant")) / "solution.csv");
+  const std::string last = csv.substr(csv.rfind('\n', csv.size() - 2) + 1);
+  CHECK(std::stod(last) == 2.0);  // the mesh ends at L's value, not at its default
+  CHECK(summary.find("\"L\": null") != std::string::npos);  // no dJ/dL: the length moves the mesh
+  // L cannot move once the mesh is built: a continuation of it is refused, with the way to set it.
+  Run moved = Costate("solve " + model + " --continuation L=1:2 -o " + Out("domain_constant_moved") + " --quiet --force");
+  CHECK(moved.code != 0);
+  CHECK(moved.output.find("constant 'L' is the end of the domain, 1 on this mesh: it is set before the mesh is built "
+                          "(costate solve --set L=") != std::string::npos);
+  std::string typo = Slurp(model);
+  typo.replace(typo.find("[0, L]"), 6, "[0, Lx]");
+  Run bad = Costate("solve " + WriteModel("domain_typo", typo) + " -o " + Out("domain_typo") + " --quiet --force");
+  CHECK(bad.code == 2);
+  CHECK(bad.output.find("domain_typo.yaml:3:13: error: the final value of the domain 'Lx' is neither a number nor a "
+                        "constant declared under 'constants:'") != std::string::npos);
 }
 
 TEST_CASE("solve: --set of an unknown constant is a clear error (exit 2)", "[cli]") {

@@ -1,4 +1,4 @@
-# The point-mass lap models of examples/laps/ end to end (label laps): costate_ring exported by
+# The lap models of examples/laps/, examples/car/ and examples/motorcycle/ end to end (label laps): costate_ring exported by
 # `costate track export`, solved from the naive start through the models' continuation, then
 #   laps_qss_open / laps_qss_cyclic   an independent quasi-steady lap along the optimal line (3000 intervals)
 #   laps_ordering                     more grip / power never slower, more mass / drag never faster (500)
@@ -34,3 +34,12 @@ set_tests_properties(laps_models_agree PROPERTIES LABELS laps)
 add_test(NAME motorcycle_u_curve COMMAND ${COSTATE_LAPS_PYTHON} ${PROJECT_SOURCE_DIR}/examples/motorcycle/u_curve_cases.py
   ${laps_work}/u_curve --check ${laps_cli})
 set_tests_properties(motorcycle_u_curve PROPERTIES LABELS laps TIMEOUT 600)
+
+# The single-track car and the motorcycle on the embedded circuit (examples/car/, examples/motorcycle/):
+# the open lap from the naive start through the model's continuation, then the periodic lap from it,
+# both to the scaled residual 1e-10; the car also faster with more grip and more power (each from the
+# naive start) and not faster than the point mass of the same car data (its periodic lap).
+add_test(NAME laps_car COMMAND ${COSTATE_LAPS_PYTHON} ${laps_driver} vehicle ${laps_work} car/ring --mesh 1500
+  --faster mu=1.05 P=253000 --point-mass ${laps_cli})
+add_test(NAME laps_motorcycle COMMAND ${COSTATE_LAPS_PYTHON} ${laps_driver} vehicle ${laps_work} motorcycle/ring --mesh 1500 ${laps_cli})
+set_tests_properties(laps_car laps_motorcycle PROPERTIES FIXTURES_REQUIRED laps_ring LABELS laps TIMEOUT 1800)

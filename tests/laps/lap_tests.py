@@ -1,12 +1,15 @@
 #!/usr/bin/python3
-"""End-to-end tests of the point-mass lap models (examples/laps/), run by ctest (tests/laps/CMakeLists.txt).
+"""End-to-end tests of the lap models (examples/laps/, examples/car/, examples/motorcycle/), run by ctest (tests/laps/CMakeLists.txt).
 
   lap_tests.py export   WORK                      costate track export of costate_ring into WORK/ring
-  lap_tests.py agree    WORK                      the open and the periodic lap files, the U-curve and the ring motorcycle, are one model each
+  lap_tests.py agree    WORK                      the open and the periodic lap files (point mass, motorcycle, car), the U-curve and the ring motorcycle, are one model each
   lap_tests.py qss      WORK MODEL [--mesh N]      solve from the naive start, then qss_check.py (1 %)
   lap_tests.py ordering WORK MODEL [--mesh N]      more grip / more power never slower, heavier / more drag never faster
   lap_tests.py sensitivity WORK MODEL [--mesh N]   summary.json's dJ/dc against central differences (1e-3)
   lap_tests.py direct   WORK MODEL [--mesh N]      costate verify --direct (Ipopt on the solve's mesh) passes
+  lap_tests.py vehicle  WORK car/ring [--mesh N] [--faster NAME=VALUE ...] [--point-mass]
+                                                  open lap from the naive start, periodic lap from it (1e-10),
+                                                  the changes faster, not faster than the point mass
 
 Options: --costate PATH (the CLI), --solver NAME (default kinsol: see examples/laps/README.md for
 why not the default newton). Every solve's output goes to WORK/<test>/<case>.
@@ -24,7 +27,8 @@ TRACK = os.path.join(ROOT, 'examples', 'tracks', 'costate_ring.yaml')
 
 
 def model_path(name):
-    return os.path.join(ROOT, 'examples', 'laps', name + '.yaml')
+    """examples/laps/NAME.yaml, or examples/NAME.yaml for a NAME with a folder (car/ring)."""
+    return os.path.join(ROOT, 'examples', name + '.yaml' if '/' in name else os.path.join('laps', name + '.yaml'))
 
 
 def run(cmd):
@@ -42,9 +46,9 @@ class Lap:
         return ['--data', 'kappa=%s/kappa.csv' % self.ring, '--data', 'wL=%s/wL.csv' % self.ring,
                 '--data', 'wR=%s/wR.csv' % self.ring]
 
-    def solve(self, out, extra=(), mesh=None):
-        cmd = [self.args.costate, 'solve', model_path(self.args.model)] + self.data() + [
-            '--mesh', str(mesh or self.args.mesh), '--solver', self.args.solver, '-o', out, '--force', '--quiet'] + list(extra)
+    def solve(self, out, extra=(), mesh=None, model=None, solver=None):
+        cmd = [self.args.costate, 'solve', model_path(model or self.args.model)] + self.data() + [
+            '--mesh', str(mesh or self.args.mesh), '--solver', solver or self.args.solver, '-o', out, '--force', '--quiet'] + list(extra)
         rc, text, wall = run(cmd)
         summary = None
         if os.path.exists(os.path.join(out, 'summary.json')):
@@ -81,7 +85,9 @@ def model_body(name, marker, folder='laps'):
 
 def cmd_agree(args):
     pairs = [(('point_mass_ring', '# open lap', 'laps'), ('point_mass_ring_cyclic', '# periodic lap', 'laps')),
-             (('u_curve', '# U-curve', 'motorcycle'), ('ring', '# ring', 'motorcycle'))]
+             (('u_curve', '# U-curve', 'motorcycle'), ('ring', '# ring', 'motorcycle')),
+             (('ring', '# open lap', 'motorcycle'), ('ring_cyclic', '# periodic lap', 'motorcycle')),
+             (('ring', '# open lap', 'car'), ('ring_cyclic', '# periodic lap', 'car'))]
     failed = 0
     for first, second in pairs:
         a, b = model_body(*first), model_body(*second)
@@ -90,7 +96,7 @@ def cmd_agree(args):
             print('\n'.join(difflib.unified_diff(a, b, first[0] + '.yaml', second[0] + '.yaml', lineterm='')))
             failed += 1
         else:
-            print('%s.yaml and %s.yaml agree but for their marked lines (%d lines compared)' % (first[0], second[0], len(a)))
+            print('%s/%s.yaml and %s/%s.yaml agree but for their marked lines (%d lines compared)' % (first[2], first[0], second[2], second[0], len(a)))
     print('%d passed, %d failed' % (len(pairs) - failed, failed))
     return 1 if failed else 0
 
@@ -175,9 +181,61 @@ def cmd_direct(args):
     return rc
 
 
+def lap_seconds(summary):
+    """The lap time of a converged lap: the objective without its penalty part (w_time = 1)."""
+    return summary['objective']['total'] - summary['objective']['penalty']
+
+
+def phases(summary):
+    out = []
+    for c in summary.get('continuation', []):
+        if not out or out[-1][0] != c['phase']:
+            out.append([c['phase'], 0])
+        out[-1][1] += c['iterations']
+    return ', '.join('%s %d' % (name, it) for name, it in out)
+
+
+def cmd_vehicle(args):
+    """A vehicle's open lap from the naive start (its continuation), then its periodic lap
+    (MODEL_cyclic) from the open one; both converged to the scaled residual 1e-10. With --faster
+    NAME=VALUE: the open lap with that constant changed (from the naive start too) is faster. With
+    --point-mass: the periodic lap is not faster than the point mass's (examples/laps, same car data)."""
+    lap = Lap(args)
+    root = os.path.join(args.work, 'vehicle', args.model.replace('/', '_'))
+    failures = []
+    open_lap = lap.solve(os.path.join(root, 'open'), solver='newton')
+    periodic = lap.solve(os.path.join(root, 'periodic'), ['--guess', os.path.join(root, 'open', 'solution.csv'),
+                                                           '--no-continuation'], model=args.model + '_cyclic', solver='newton')
+    for name, s in (('open', open_lap), ('periodic', periodic)):
+        r = s['solver']['final_scaled_residual']
+        print('%s lap: %.4f s, %d unknowns, %d Newton iterations (%s), scaled residual %.1e, %.1f s wall' %
+              (name, lap_seconds(s), s['mesh']['unknowns'], s['total_iterations'] if s.get('continuation') else s['solver']['iterations'],
+               phases(s) or 'one solve from the open lap', r, s['wall']))
+        if not r <= 1e-10:
+            failures.append('%s lap residual %.1e above 1e-10' % (name, r))
+    for change in args.faster:
+        name = change.split('=')[0]
+        s = lap.solve(os.path.join(root, 'faster_' + name), ['--set', change], solver='newton')
+        d = lap_seconds(s) - lap_seconds(open_lap)
+        print('open lap with %s: %.4f s, %+.4f s than the base: %s' % (change, lap_seconds(s), d, 'ok' if d < 0 else 'WRONG ORDER'))
+        if not d < 0:
+            failures.append(change + ' is not faster')
+    if args.point_mass:
+        pm = lap.solve(os.path.join(root, 'point_mass_cyclic'), model='point_mass_ring_cyclic', solver='kinsol')
+        d = lap_seconds(periodic) - lap_seconds(pm)
+        print('point mass periodic lap (same car data, friction circle): %.4f s; the vehicle is %+.4f s slower: %s' %
+              (lap_seconds(pm), d, 'ok' if d >= 0 else 'FASTER THAN THE POINT MASS'))
+        if d < 0:
+            failures.append('faster than the point mass')
+    for f in failures:
+        print('FAIL: ' + f)
+    print('%d failed' % len(failures))
+    return 1 if failures else 0
+
+
 def main():
     ap = argparse.ArgumentParser()
-    ap.add_argument('command', choices=['export', 'agree', 'qss', 'ordering', 'sensitivity', 'direct'])
+    ap.add_argument('command', choices=['export', 'agree', 'qss', 'ordering', 'sensitivity', 'direct', 'vehicle'])
     ap.add_argument('work')
     ap.add_argument('model', nargs='?', default='point_mass_ring')
     ap.add_argument('--costate', default=os.path.join(ROOT, 'build', 'cli', 'costate'))
@@ -186,9 +244,11 @@ def main():
     ap.add_argument('--step', type=float, default=1e-3, help='relative step of the central differences')
     ap.add_argument('--tol', type=float, default=1e-3)
     ap.add_argument('--constants', nargs='+', default=['m', 'P', 'mu'])
+    ap.add_argument('--faster', nargs='*', default=[], help='vehicle: NAME=VALUE changes that make the open lap faster')
+    ap.add_argument('--point-mass', action='store_true', help='vehicle: not faster than the point mass')
     args = ap.parse_args()
     os.makedirs(args.work, exist_ok=True)
-    return {'export': cmd_export, 'agree': cmd_agree, 'qss': cmd_qss, 'ordering': cmd_ordering, 'sensitivity': cmd_sensitivity, 'direct': cmd_direct}[args.command](args)
+    return {'export': cmd_export, 'agree': cmd_agree, 'qss': cmd_qss, 'ordering': cmd_ordering, 'sensitivity': cmd_sensitivity, 'direct': cmd_direct, 'vehicle': cmd_vehicle}[args.command](args)
 
 
 if __name__ == '__main__':

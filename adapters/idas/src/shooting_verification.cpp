@@ -176,10 +176,10 @@ ShootingVerification::ShootingVerification(Problem problem, std::vector<double> 
   for (const std::string& name : problem_.DataNames()) {
     const auto it = data_.find(name);
     if (it == data_.end()) throw InputError("no table for data function '" + name + "' of model '" + problem_.Name() + "'");
-    if (!it->second.Covers(problem_.MeshBegin()) || !it->second.Covers(problem_.MeshEnd()))
+    if (!it->second.Covers(problem_.MeshBegin()) || !it->second.Covers(problem_.MeshEnd(constants_)))
       throw InputError("the table for data function '" + name + "' (" + it->second.Origin() + ") covers [" +
                        Num(it->second.Begin()) + ", " + Num(it->second.End()) + "] but the domain is [" +
-                       Num(problem_.MeshBegin()) + ", " + Num(problem_.MeshEnd()) + "]");
+                       Num(problem_.MeshBegin()) + ", " + Num(problem_.MeshEnd(constants_)) + "]");
   }
 }
 
@@ -229,7 +229,7 @@ ShootingReport ShootingVerification::Run(const Solution& solution) {
   for (int k = 0; k < intervals; ++k)
     if (!(solution.nodes[k + 1] > solution.nodes[k]))
       throw InputError("the solution's nodes do not increase at node " + std::to_string(k + 1));
-  const double begin = problem_.MeshBegin(), end = problem_.MeshEnd();
+  const double begin = problem_.MeshBegin(), end = problem_.MeshEnd(constants_);
   const double tol = 1e-9 * std::max({1.0, std::fabs(begin), std::fabs(end)});
   if (std::fabs(solution.nodes.front() - begin) > tol || std::fabs(solution.nodes.back() - end) > tol)
     throw InputError("the solution spans [" + Num(solution.nodes.front()) + ", " + Num(solution.nodes.back()) +

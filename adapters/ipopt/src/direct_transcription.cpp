@@ -120,7 +120,7 @@ DirectTranscription::DirectTranscription(Problem problem, Mesh mesh, DataTables 
 
   // The same checks as the Discretisation: the mesh spans the model's (normalised) domain, every
   // data function has a table covering the mesh.
-  const double begin = problem_.MeshBegin(), end = problem_.MeshEnd();
+  const double begin = problem_.MeshBegin(), end = problem_.MeshEnd(constants_);
   const double tol = 1e-12 * std::max({std::fabs(begin), std::fabs(end), end - begin});
   if (std::fabs(mesh_.Begin() - begin) > tol || std::fabs(mesh_.End() - end) > tol)
     throw InputError("the mesh spans [" + Num(mesh_.Begin()) + ", " + Num(mesh_.End()) + "] but model '" +

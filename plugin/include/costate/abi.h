@@ -156,6 +156,12 @@ typedef struct costate_model {
   costate_pattern S_xx;
   costate_point_fn eval_W;
   costate_point_fn eval_S_xx;
+
+  /* The end of the domain given by a constant (`domain: [0, L]`), so that one plugin serves roads
+   * of any length: with domain_constant_given = 1 the mesh spans [z_initial, c[domain_constant]]
+   * and z_final is only that constant's default. 0 (the zero-initialised default): z_final. */
+  int32_t domain_constant_given;
+  int32_t domain_constant;
 } costate_model;
 
 /* Kinds of constants. */

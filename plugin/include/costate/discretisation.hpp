@@ -73,7 +73,8 @@ class Discretisation final : public NonlinearSystem {
 
   // Throws InputError: a data function without a table, a table for an unknown data function
   // (with "did you mean"), a table that does not cover the mesh; or when the mesh does not span
-  // Problem::MeshBegin()..MeshEnd().
+  // Problem::MeshBegin()..MeshEnd(). With `domain: [0, L]` only the beginning is checked and L takes
+  // the mesh's end (SetConstant of L to another value then throws).
   Discretisation(Problem problem, Mesh mesh, DataTables data = {}, DiscretisationOptions options = {});
   ~Discretisation() override;
   Discretisation(const Discretisation&) = delete;
@@ -132,7 +133,8 @@ class Discretisation final : public NonlinearSystem {
   EvalStatus MidpointCostates(const double* z, std::vector<double>* lambda);
   EvalStatus Objective(const double* z, ObjectiveValue* out);
   // dJ/dc_j = sum_k h_k dH/dc_j(midpoint k, y' = delta_k) + d(q_i + q_f)/dc_j + boundary-map terms
-  // (eval_dH_dc, eval_dq_dc), at a solution Z: the sensitivity of the optimum to each constant.
+  // (eval_dH_dc, eval_dq_dc), at a solution Z: the sensitivity of the optimum to each constant;
+  // NaN for the domain's end L of `domain: [0, L]` (it moves the mesh).
   EvalStatus Sensitivity(const double* z, std::vector<double>* dj_dc);
   // A(x) at every node of Z must be non-singular (method.md section 1: keep the implicit form,
   // but it must be invertible); reports the first singular node and the dependent rows by name.

@@ -78,6 +78,11 @@ class Problem {
   // The interval the mesh must span: [ZInitial(), ZFinal()], or [0, 1] when FreeFinal().
   double MeshBegin() const { return free_final_ ? 0.0 : z_initial_; }
   double MeshEnd() const { return free_final_ ? 1.0 : z_final_; }
+  // `domain: [0, L]`: the index of the constant L that is the domain's end, else -1. The mesh then
+  // spans [ZInitial(), value of L]; ZFinal() and MeshEnd() give L's default.
+  int DomainConstant() const { return domain_constant_; }
+  // The mesh's end for these constant values (L's value, or MeshEnd()).
+  double MeshEnd(const std::vector<double>& constants) const;
   ControlMode GetControlMode() const { return control_mode_; }
 
   const std::vector<std::string>& StateNames() const { return state_names_; }
@@ -109,6 +114,7 @@ class Problem {
   int n_ = 0, m_ = 0, r_ = 0;
   bool free_final_ = false;
   double z_initial_ = 0.0, z_final_ = 1.0;
+  int domain_constant_ = -1;
   ControlMode control_mode_ = ControlMode::kNone;
   std::vector<std::string> state_names_, costate_names_, control_names_, param_names_, data_names_;
   std::vector<std::string> equation_names_, boundary_names_;

@@ -34,6 +34,7 @@ struct Ocp {
   double z_initial = 0;
   double z_final = 1;         // for a free final value: its guess
   bool free_final = false;    // rescaled to [0, 1]; the last state holds z_f
+  int domain_constant = -1;   // `domain: [0, L]`: the index of the constant L (z_final its default)
 
   std::vector<std::string> state_names, control_names, param_names, constant_names, data_names;
   std::vector<double> constant_defaults;
@@ -87,6 +88,9 @@ struct Ocp {
   std::vector<GiNaC::ex> dq_dc;        // per constant: boundary part of dJ/dc
 
   int n() const { return static_cast<int>(x.size()); }
+  // The final value of the independent variable in expressions: the constant L of `domain: [0, L]`,
+  // or the number written (for a free final value: its guess, only used by the guess).
+  GiNaC::ex ZFinal() const { return domain_constant >= 0 ? GiNaC::ex(c[domain_constant]) : GiNaC::ex(z_final); }
   int m() const { return static_cast<int>(u.size()); }
   int r() const { return static_cast<int>(rho.size()); }
 };

@@ -1,0 +1,86 @@
+# The PERIODIC lap of the embedded circuit costate_ring by the motorcycle of ring.yaml (the open lap,
+# where everything is explained; it is u_curve.yaml's model): every state the same at the end as at the
+# start, their common value free. Only the lines marked "# periodic lap" here and "# open lap" there
+# differ (tests/laps laps_models_agree). From the naive start the continuation stalls (s = 0.25 of its
+# first phase): solve the open lap, then this file from it in one Newton solve:
+#
+#   costate solve examples/motorcycle/ring.yaml $DATA -o out/motorcycle_ring
+#   costate solve examples/motorcycle/ring_cyclic.yaml $DATA -o out/motorcycle_ring_cyclic \
+#       --guess out/motorcycle_ring/solution.csv --no-continuation
+name: motorcycle_ring_cyclic
+independent: s
+domain: [0, L]
+constants:
+  L: 3625.5262348686997   # m, the road's length   # ring
+  m: 240          # kg
+  Ix: 18          # kg m^2, roll inertia about the centre of mass
+  Iz: 48          # kg m^2, yaw inertia
+  a: 0.75         # m, centre of mass to the front contact
+  b: 0.75         # m, centre of mass to the rear contact
+  h: 0.5          # m, height of the centre of mass
+  g: 9.81
+  mu: 1.2         # peak friction
+  k_alpha: 12     # 1/rad, cornering stiffness per unit load (assumed)
+  k_phi: 0.4      # 1/rad, camber stiffness per unit load
+  cD: 0.2         # kg/m (assumed)
+  P: 50000        # W
+  delta_rate: 1.5 # rad/s
+  Fx_rate: 20000  # N/s (assumed)
+  brake_front: 0.7
+  u0: 30          # m/s, the speed on the start line   # ring
+  margin: 0.3     # m, the contact line stays this far inside the edges
+  w_time: 1
+  w_track: 0
+  u_ref: 20
+  n_ref: 1
+data: [kappa, wL, wR]
+states: [n, alpha, u, v, Omega, phi, omega, delta, Fx]
+controls: [jdelta, jF]
+definitions:
+  K: kappa(s)
+  sdot: (u*cos(alpha) - v*sin(alpha))/(1 - n*K)
+  w: a + b
+  Nf: (m*g*b - h*Fx)/w
+  Nr: m*g - Nf
+  Fxf: -brake_front*rpos(-Fx, 200)
+  Fxr: Fx - Fxf
+  slip_f: delta - (v + a*Omega)/u
+  slip_r: -(v - b*Omega)/u
+  Fyf: Nf*(k_alpha*slip_f + k_phi*phi)
+  Fyr: Nr*(k_alpha*slip_r + k_phi*phi)
+dynamics:
+  implicit:
+    - der(n) - (u*sin(alpha) + v*cos(alpha))/sdot
+    - der(alpha) - Omega/sdot + K
+    - m*der(u) - (m*v*Omega + Fx - cD*u^2)/sdot
+    - m*(der(v) + h*cos(phi)*der(omega)) + (m*u*Omega - m*h*omega^2*sin(phi) - Fyf - Fyr)/sdot
+    - Iz*der(Omega) - (a*Fyf - b*Fyr)/sdot
+    - der(phi) - omega/sdot
+    - (Ix + m*h^2*cos(phi)^2)*der(omega) + m*h*cos(phi)*der(v) + (m*h*cos(phi)*(u*Omega - h*omega^2*sin(phi)) - m*g*h*sin(phi))/sdot
+    - der(delta) - delta_rate*jdelta/sdot
+    - der(Fx) - Fx_rate*jF/sdot
+cost:
+  lagrange: w_time/sdot + w_track*((n/n_ref)^2 + ((u - u_ref)/u_ref)^2)
+controls_bounds:
+  jdelta: {min: -1, max: 1, penalty: cos_log, epsilon: 1e-3, tolerance: 1e-2}
+  jF: {min: -1, max: 1, penalty: cos_log, epsilon: 1e-3, tolerance: 1e-2}
+constraints:
+  adherence_front: {expr: (Fxf^2 + Fyf^2)/(mu*Nf)^2 - 1, penalty: exterior, epsilon: 1e-3, tolerance: 1e-2}
+  adherence_rear: {expr: (Fxr^2 + Fyr^2)/(mu*Nr)^2 - 1, penalty: exterior, epsilon: 1e-3, tolerance: 1e-2}
+  wheelie: {expr: 0.05 - Nf/(m*g), penalty: exterior, epsilon: 1e-3, tolerance: 1e-2}
+  stoppie: {expr: 0.05 - Nr/(m*g), penalty: exterior, epsilon: 1e-3, tolerance: 1e-2}
+  engine: {expr: u*Fx/P - 1, penalty: exterior, epsilon: 1e-3, tolerance: 1e-2}
+  steering: {expr: delta, min: -0.7, max: 0.7, penalty: exterior, epsilon: 1e-3, tolerance: 1e-2}
+  road: {expr: n, min: margin - wR(s), max: wL(s) - margin, penalty: exterior, epsilon: 1e-2, tolerance: 0.01}
+boundary:
+  cyclic: [n, alpha, u, v, Omega, phi, omega, delta, Fx]   # periodic lap
+guess:
+  states: {u: u0, Fx: cD*u0^2}
+mesh: {intervals: 1500}   # ring
+continuation:
+  - name: leave the centre line
+    blend: {w_time: [0, 1], w_track: [1e-2, 1e-6], adherence_front_tolerance: [0.1, 0.1], adherence_rear_tolerance: [0.1, 0.1], road_tolerance: [0.1, 0.1], jdelta_epsilon: [1e-2, 1e-2], jF_epsilon: [1e-2, 1e-2]}
+  - name: tighten the penalties
+    blend: {w_track: [1e-6, 0], adherence_front_tolerance: [0.1, 1e-2], adherence_rear_tolerance: [0.1, 1e-2], road_tolerance: [0.1, 0.01]}
+  - name: sharpen the rates
+    blend: {jdelta_epsilon: [1e-2, 1e-3], jF_epsilon: [1e-2, 1e-3]}
