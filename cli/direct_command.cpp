@@ -132,6 +132,15 @@ int VerifyDirect(const std::vector<std::string>& raw_args) {
   options.max_iterations = args.max_iterations;
   options.hessian = args.hessian == "exact" ? DirectHessian::kExact : DirectHessian::kLimitedMemory;
   options.linear_solver = args.linear_solver;
+  if (args.start == "solution") {
+    // From the solve's optimum: a small initial barrier parameter and a short push from the bounds,
+    // so that Ipopt polishes that point rather than re-solving from the barrier's centre (which, on
+    // a non-convex lap, can end at a neighbouring local optimum and prove nothing).
+    options.ipopt_numeric_options.push_back({"mu_init", 1e-8});
+    options.ipopt_numeric_options.push_back({"bound_push", 1e-10});
+    options.ipopt_numeric_options.push_back({"bound_frac", 1e-10});
+    options.ipopt_string_options.push_back({"warm_start_init_point", "yes"});
+  }
   if (!options.IsValid(&why)) {
     std::cerr << "costate verify --direct: " << why << "\n";
     return kExitBadInput;

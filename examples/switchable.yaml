@@ -4,7 +4,7 @@
 #   subject to x' = u,  x(1) = 2,  x(0) = 1 when fix_x0 = 1 (the default), x(0) free when fix_x0 = 0.
 #
 # The switch is a run-time constant (kind COSTATE_CONSTANT_SWITCH): the boundary row is
-# fix_x0 (rho - 1) + (1 - fix_x0) lambda_x(0) with the same unknowns in both cases, so one plugin
+# fix_x0 (rho - 1) - (1 - fix_x0) lambda_x(0) with the same unknowns in both cases, so one plugin
 # solves both problems.
 #
 # Source: Euler-Lagrange x'' = x (a textbook exercise). Known optima:

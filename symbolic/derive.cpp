@@ -199,8 +199,13 @@ void DeriveConditions(Ocp& ocp) {
       if (!dLf.is_zero()) transversality[j] -= dLf * nuN[k];
     }
     if (ocp.param_switch[j] >= 0) {  // switchable: fixed (switch = 1) or free (switch = 0), same unknowns
+      // transversality = -dJ/drho (nu_i = -dJ/dx_i, nu_f = dJ/dx_f), so the row
+      //   s (rho - value) - (1 - s) transversality = s (rho - value) + (1 - s) dJ/drho
+      // is, for 0 < s < 1, the stationarity of J + s / (2 (1 - s)) (rho - value)^2: a blend of the
+      // switch from 1 to 0 follows optima under a quadratic penalty that weakens. With the other sign
+      // it would follow stationary points of J - ... (pushing rho away from its value) and stall.
       ex sw = ocp.c[ocp.param_switch[j]];
-      ocp.bc[2 * n + j] = sw * (ocp.rho[j] - ocp.param_switch_value[j]) + (1 - sw) * transversality[j];
+      ocp.bc[2 * n + j] = sw * (ocp.rho[j] - ocp.param_switch_value[j]) - (1 - sw) * transversality[j];
     } else {
       ocp.bc[2 * n + j] = transversality[j];
     }

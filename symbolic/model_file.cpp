@@ -724,30 +724,50 @@ Ocp ParseModel(const std::string& path) {
 
   // ---- cost ----
   ex lagrange = 0, penalty = 0;
+  ex state_penalty = 0;  // the path constraints' penalties that involve no control (constraints_at_ends)
   YAML::Node cost = root["cost"];
   if (!cost) reader.Fail(root, "missing section 'cost' (lagrange:, initial:, final:)");
   if (!cost.IsMap()) reader.Fail(cost, "'cost' must be a mapping with lagrange:, initial:, final:");
   for (auto it = cost.begin(); it != cost.end(); ++it) {
     std::string key = it->first.as<std::string>();
-    if (key != "lagrange" && key != "initial" && key != "final")
-      reader.Fail(it->first, "unknown cost term '" + key + "'" + DidYouMean(key, {"lagrange", "initial", "final"}));
+    if (key != "lagrange" && key != "initial" && key != "final" && key != "constraints_at_ends")
+      reader.Fail(it->first, "unknown cost term '" + key + "'" +
+                                 DidYouMean(key, {"lagrange", "initial", "final", "constraints_at_ends"}));
   }
   if (cost["lagrange"]) {
     lagrange = parse(cost["lagrange"], "the Lagrange cost");
     if (depends_on_any(lagrange, ocp.xdot) >= 0) reader.Fail(cost["lagrange"], "the Lagrange cost cannot contain der()");
   }
-  auto endpoint = [&](const char* key, const std::vector<GiNaC::realsymbol>& at, const std::vector<GiNaC::realsymbol>& data_at,
-                      const ex& z_end) -> ex {
-    if (!cost[key]) return 0;
-    ex q = parse(cost[key], std::string("the ") + key + " cost");
-    int j = depends_on_any(q, ocp.u);
-    if (j >= 0) reader.Fail(cost[key], std::string("the ") + key + " cost depends on the control '" + ocp.control_names[j] + "'");
-    if (depends_on_any(q, ocp.xdot) >= 0) reader.Fail(cost[key], std::string("the ") + key + " cost cannot contain der()");
+  auto at_end = [&](const ex& q, const std::vector<GiNaC::realsymbol>& at, const std::vector<GiNaC::realsymbol>& data_at,
+                    const ex& z_end) -> ex {
     exmap to_end;
     for (int i = 0; i < n; ++i) to_end[ocp.x[i]] = at[i];
     for (size_t k = 0; k < ocp.d.size(); ++k) to_end[ocp.d[k]] = data_at[k];
     to_end[expander.z_original] = z_end;
     return q.subs(to_end);
+  };
+  // constraints_at_ends: LENGTH adds LENGTH times the state constraints' penalties at each end to
+  // that end's cost. The integral of the penalties only sees the midpoints, so a free end state could
+  // otherwise break every constraint at its node (the seed paper, section 3: the constraints must act
+  // on the boundary values in the discretised problem).
+  ex ends_length = 0;
+  if (cost["constraints_at_ends"]) {
+    ends_length = parse(cost["constraints_at_ends"], "constraints_at_ends");
+    for (const auto* group : {&ocp.x, &ocp.u, &ocp.d})
+      if (depends_on_any(ends_length, *group) >= 0)
+        reader.Fail(cost["constraints_at_ends"], "constraints_at_ends is a length: a number or constants only");
+    if (ends_length.has(expander.z_original))
+      reader.Fail(cost["constraints_at_ends"], "constraints_at_ends is a length: a number or constants only");
+  }
+  auto endpoint = [&](const char* key, const std::vector<GiNaC::realsymbol>& at, const std::vector<GiNaC::realsymbol>& data_at,
+                      const ex& z_end) -> ex {
+    ex ends = ends_length.is_zero() ? ex(0) : ends_length * at_end(state_penalty, at, data_at, z_end);
+    if (!cost[key]) return ends;
+    ex q = parse(cost[key], std::string("the ") + key + " cost");
+    int j = depends_on_any(q, ocp.u);
+    if (j >= 0) reader.Fail(cost[key], std::string("the ") + key + " cost depends on the control '" + ocp.control_names[j] + "'");
+    if (depends_on_any(q, ocp.xdot) >= 0) reader.Fail(cost[key], std::string("the ") + key + " cost cannot contain der()");
+    return at_end(q, at, data_at, z_end) + ends;
   };
 
   // ---- control bounds (penalties with a closed-form inverse of P') ----
@@ -832,8 +852,11 @@ Ocp ParseModel(const std::string& path) {
       if (!spec["min"] && !spec["max"]) sides.push_back(e);
       if (spec["max"]) sides.push_back(e - parse(spec["max"], "the upper limit of '" + name + "'"));
       if (spec["min"]) sides.push_back(parse(spec["min"], "the lower limit of '" + name + "'") - e);
-      for (const ex& side : sides)
-        penalty += family == "exterior" ? ExteriorPenalty(side, ceps, ctol) : LogBarrier(side, ceps, ctol);
+      for (const ex& side : sides) {
+        const ex P = family == "exterior" ? ExteriorPenalty(side, ceps, ctol) : LogBarrier(side, ceps, ctol);
+        penalty += P;
+        if (depends_on_any(P, ocp.u) < 0) state_penalty += P;
+      }
     }
   }
 

@@ -86,9 +86,12 @@ ModelError::ModelError(const std::string& file, int line, int column, const std:
 
 const char* const kGeneratorVersion = "costate-gen 0.1.0";
 
+extern const char* const kGeneratorSourceHash;  // generator_id.cpp, written by generator_id.cmake
+
 std::string ModelHash(const std::string& model_path) {
-  // The ABI's table size is part of the key, so a changed ABI never reuses an old plugin.
-  return HashHex(std::string(kGeneratorVersion) + " abi " + std::to_string(COSTATE_ABI_VERSION) + " size " +
+  // The ABI's table size and the generator's own source hash are part of the key, so a changed ABI
+  // or a changed generator (same version string, other derivation) never reuses an old plugin.
+  return HashHex(std::string(kGeneratorVersion) + " " + kGeneratorSourceHash + " abi " + std::to_string(COSTATE_ABI_VERSION) + " size " +
                  std::to_string(sizeof(costate_model)) + '\0' + ReadFileOrThrow(model_path));
 }
 

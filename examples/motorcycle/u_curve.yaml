@@ -57,6 +57,7 @@ constants:
   brake_front: 0.7
   u0: 20          # m/s, the speed at the start (both cases)   # U-curve
   margin: 0.3     # m, the contact line stays this far inside the edges
+  phi_max: 1.0    # rad, the largest lean (57 deg; assumed: footpegs and fairing touch down)
   w_time: 1
   w_track: 0
   u_ref: 20
@@ -88,6 +89,7 @@ dynamics:
     - der(delta) - delta_rate*jdelta/sdot
     - der(Fx) - Fx_rate*jF/sdot
 cost:
+  constraints_at_ends: 1   # m: a free end node obeys the constraints too (seed paper, section 3)
   lagrange: w_time/sdot + w_track*((n/n_ref)^2 + ((u - u_ref)/u_ref)^2)
 controls_bounds:
   jdelta: {min: -1, max: 1, penalty: cos_log, epsilon: 1e-3, tolerance: 1e-2}
@@ -99,6 +101,7 @@ constraints:
   stoppie: {expr: 0.05 - Nr/(m*g), penalty: exterior, epsilon: 1e-3, tolerance: 1e-2}
   engine: {expr: u*Fx/P - 1, penalty: exterior, epsilon: 1e-3, tolerance: 1e-2}
   steering: {expr: delta, min: -0.7, max: 0.7, penalty: exterior, epsilon: 1e-3, tolerance: 1e-2}
+  lean: {expr: phi, min: -phi_max, max: phi_max, penalty: exterior, epsilon: 1e-3, tolerance: 1e-2}
   road: {expr: n, min: margin - wR(s), max: wL(s) - margin, penalty: exterior, epsilon: 1e-2, tolerance: 0.01}
 boundary:
   initial:   # open lap

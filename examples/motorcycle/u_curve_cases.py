@@ -7,14 +7,16 @@ its figures 3 to 6 (trajectory on the road, lateral velocity, roll, steering; bo
 
   case 1  the initial motion fixed (the model's defaults): the file's continuation from the naive
           start (centre line, constant speed, zero costates)
-  case 2  the initial motion free except the speed and the longitudinal force: the switches fix_*
-          of the lateral motion set to 0 one at a time (fix_n first), each a Newton solve from the
-          last, the first from the case-1 optimum
+  case 2  the initial motion free except the longitudinal force (as in the paper): from case 1, the
+          speed's switch fix_u blended from 1 to 1e-6 and set to 0, then those of the lateral motion
+          (fix_n ... fix_delta) likewise; a switch between 1 and 0 is a quadratic penalty on the
+          released value, so every step is an optimum
 
 Writes OUTDIR/road (costate track export of embedded:u_curve), OUTDIR/case1, OUTDIR/case2 (costate
 solve results), OUTDIR/u_curve.json (the figures below) and OUTDIR/u_curve_*.png. With --check the
 exit code is 1 unless: both converged to a scaled residual <= 1e-10; case 2 is not slower; case 2
-starts nearer the right edge; case 1 counter-steers (steers right, then leans left) before the curve;
+starts nearer the right edge and leaning; case 1 counter-steers (steers right, then leans left) before
+the curve, case 2 less than half as much;
 in the middle of the arc the roll is within 0.05 rad of the steady lean atan(u Omega / g) (the speed
 still changes there, so the balance is not exact); summary.json's dT/dc for the mass, the grip and the
 power agree with central differences (relative step 1e-3, two solves each warm-started from case 1)
@@ -107,18 +109,21 @@ def main():
     case1, case2 = os.path.join(args.outdir, 'case1'), os.path.join(args.outdir, 'case2')
     common = [costate, 'solve', MODEL] + data + ['--mesh', str(args.mesh), '--force', '--quiet']
     run(common + ['-o', case1])
-    # Case 2 from case 1, its conditions released one at a time (each solve from the last): released
-    # all at once, Newton's path from case 1 is so long that its outcome turns on round-off.
+    # Case 2 from case 1: each switch row is, between 1 and 0, the optimality condition under a
+    # quadratic penalty on the released value (docs/model-format.md), so the speed and then the lateral
+    # motion are released by continuations of their switches from 1 to 1e-6 (geometric), then set to 0.
     free, guess, case2_iterations = [], case1, 0
-    for name in LATERAL_SWITCHES:
-        free += ['--set', name + '=0']
-        out = case2 if name == LATERAL_SWITCHES[-1] else os.path.join(args.outdir, 'case2_release_' + name)
-        run(common + ['-o', out, '--no-continuation', '--guess', os.path.join(guess, 'solution.csv')] + free)
-        released = json.load(open(os.path.join(out, 'summary.json')))
-        case2_iterations += released['total_iterations']
-        if released['status'] != 'converged':
-            sys.exit('case 2: releasing %s did not converge: %s' % (name, released['message']))
-        guess = out
+    for group, switches in (('speed', ['fix_u']), ('lateral', LATERAL_SWITCHES)):
+        for final, extra in (('blend', sum((['--continuation', w + '=1:1e-6'] for w in switches), [])),
+                             ('free', ['--no-continuation'] + sum((['--set', w + '=0'] for w in switches), []))):
+            out = case2 if (group, final) == ('lateral', 'free') else os.path.join(args.outdir, 'case2_%s_%s' % (group, final))
+            run(common + ['-o', out, '--guess', os.path.join(guess, 'solution.csv')] + free + extra)
+            released = json.load(open(os.path.join(out, 'summary.json')))
+            case2_iterations += released['total_iterations']
+            if released['status'] != 'converged':
+                sys.exit('case 2: releasing the %s (%s) did not converge: %s' % (group, final, released['message']))
+            guess = out
+        free += sum((['--set', w + '=0'] for w in switches), [])
 
     kappa = table(os.path.join(road, 'kappa.csv'))
     result = {'mesh': args.mesh}
@@ -139,7 +144,8 @@ def main():
                         'iterations': summary['total_iterations'] if name == 'case1' else case2_iterations,
                         'iterations_per_phase': iterations, 'scaled_residual': residual,
                         'solve_seconds': summary['timings_seconds']['solve'],
-                        'n0': sols[name]['n'][0], 'phi0': sols[name]['phi'][0], 'v0': sols[name]['v'][0]}
+                        'n0': sols[name]['n'][0], 'phi0': sols[name]['phi'][0], 'v0': sols[name]['v'][0],
+                        'u0': sols[name]['u'][0], 'omega0': sols[name]['omega'][0]}
     if failures:
         print('\n'.join(failures))
         sys.exit(1)
@@ -164,9 +170,11 @@ def main():
     print('case 1 (initial motion fixed): %.4f s, %d iterations %s, residual %.1e' % (
         result['case1']['time'], result['case1']['iterations'], result['case1']['iterations_per_phase'],
         result['case1']['scaled_residual']))
-    print('case 2 (initial lateral motion free): %.4f s, %d iterations, residual %.1e; starts at n = %.3f m, '
-          'phi = %.3f rad' % (result['case2']['time'], result['case2']['iterations'], result['case2']['scaled_residual'],
-                              result['case2']['n0'], result['case2']['phi0']))
+    print('case 2 (initial motion free but Fx): %.4f s, %d iterations, residual %.1e; starts at n = %.3f m, '
+          'u = %.2f m/s, v = %.3f m/s, phi = %.3f rad, omega = %.3f rad/s' % (
+              result['case2']['time'], result['case2']['iterations'], result['case2']['scaled_residual'],
+              result['case2']['n0'], result['case2']['u0'], result['case2']['v0'], result['case2']['phi0'],
+              result['case2']['omega0']))
     print('gain %.4f s, 90 %% of it reached at s = %.1f m (the arc spans %.0f .. %.0f m)' % (
         result['gain'], reach, ARC_START, ARC_END))
     print('steering before the curve, most to the right: case 1 %.3f rad, case 2 %.3f rad' % (
@@ -209,6 +217,9 @@ def main():
             (result['case2']['n0'] < -1.0, 'case 2 starts nearer the right edge (n0 < -1 m)'),
             (right_steer < -0.02 and max(c1['phi'][i] for i in mid) > 0.5,
              'case 1 steers right (counter-steer) before leaning left into the curve'),
+            (abs(result['case2']['phi0']) > 0.1, 'case 2 starts leaning (|phi0| > 0.1 rad)'),
+            (result['case2_most_right_steer_before_the_curve'] > 0.5 * right_steer,
+             'case 2 counter-steers before the curve less than half as much as case 1'),
             (balance < 0.05, 'mid-arc roll within 0.05 rad of the steady lean atan(u Omega / g)'),
         ]
         sens = result['sensitivity']

@@ -53,7 +53,10 @@ bool ParseDouble(const std::string& s, double* value) {
   errno = 0;
   char* end = nullptr;
   const double v = std::strtod(s.c_str(), &end);
-  if (end != s.c_str() + s.size() || errno == ERANGE) return false;
+  if (end != s.c_str() + s.size()) return false;
+  // ERANGE on underflow returns a subnormal or zero, which is the number written (solution.csv holds
+  // values like 4.9e-324); only an overflow is not a number.
+  if (errno == ERANGE && std::isinf(v)) return false;
   *value = v;
   return true;
 }

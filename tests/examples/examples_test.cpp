@@ -183,3 +183,19 @@ TEST_CASE("periodic problem at b = 1e-3 by continuation from b = 1e-2: J* = -0.1
   }
   CHECK(Extrapolate(objective[0], objective[1]) == Approx(-0.1855522139).epsilon(1e-6));
 }
+
+TEST_CASE("a switch between 1 and 0 is a quadratic penalty: fixed, penalised and free optima of switchable.yaml",
+          "[example]") {
+  // x'' = x, x(1) = 2: J(x0) = (4 cosh 1 - 4 x0 + x0^2 cosh 1) / (2 sinh 1). The switch s gives the
+  // optimum of J + s / (2 (1 - s)) (x0 - 1)^2: x0 = (2 / sinh 1 + k) / (coth 1 + k), k = s / (1 - s);
+  // s = 1 is x0 = 1 (fixed), s = 0 is x0 = 2 / cosh 1 (free).
+  const double sh = std::sinh(1.0), coth = std::cosh(1.0) / sh;
+  for (double s : {1.0, 0.9, 0.5, 0.1, 0.0}) {
+    INFO("fix_x0 = " << s);
+    Solved sol = SolveExample("switchable", 400, {{"fix_x0", s}});
+    REQUIRE(sol.summary.Converged());
+    const double k = s < 1 ? s / (1 - s) : INFINITY;
+    const double expected = s < 1 ? (2 / sh + k) / (coth + k) : 1.0;
+    CHECK(sol.z[0] == Approx(expected).margin(1e-5));  // x at node 0
+  }
+}

@@ -28,7 +28,8 @@ add_test(NAME laps_models_agree COMMAND ${COSTATE_LAPS_PYTHON} ${laps_driver} ag
 set_tests_properties(laps_models_agree PROPERTIES LABELS laps)
 
 # The motorcycle on the seed paper's U-curve, both cases from one plugin (examples/motorcycle/):
-# converged to 1e-10, case 2 not slower and starting at the right edge, case 1 counter-steering,
+# converged to 1e-10, case 2 not slower, starting at the right edge and leaning, case 1
+# counter-steering before the curve and case 2 less than half as much,
 # the mid-arc lean at its steady value, dT/dc for mass, grip and power against central differences
 # (1e-3) and their orderings; plots and u_curve.json in work/u_curve.
 add_test(NAME motorcycle_u_curve COMMAND ${COSTATE_LAPS_PYTHON} ${PROJECT_SOURCE_DIR}/examples/motorcycle/u_curve_cases.py

@@ -93,6 +93,15 @@ TEST_CASE("CSV round trip", "[plugin][solution]") {
   CHECK(r.u_midpoints == s.u_midpoints);
   CHECK(r.u_nodes == s.u_nodes);
   CHECK(r.rho.empty());
+
+  SECTION("a subnormal value (written by an earlier solve) reads back as itself; an overflow is an error") {
+    Solution tiny = s;
+    tiny.y[1] = -4.9406564584124654e-324;  // the smallest subnormal: strtod reports ERANGE for it
+    tiny.WriteCsv(path);
+    CHECK(Solution::ReadCsv(path, p).y[1] == tiny.y[1]);
+    std::ofstream(path) << "t,x,lambda_x,u\n0,1e999,0,0\n1,1,0,0\n";
+    CHECK_THROWS_WITH(Solution::ReadCsv(path, p), Catch::Contains("cannot parse '1e999' as a number (column 2)"));
+  }
 }
 
 TEST_CASE("reading a partial or foreign CSV", "[plugin][solution]") {

@@ -604,7 +604,7 @@ boundary: {initial: {x: 1, y: 0}}
   CHECK_SAME(o, o.dMv_dy(0, 1), 0);
 }
 
-TEST_CASE("switchable initial value: sw (rho - value) + (1 - sw) lambda(0)", "[symbolic]") {
+TEST_CASE("switchable initial value: sw (rho - value) - (1 - sw) lambda(0)", "[symbolic]") {
   Ocp o = Derived(ExamplePath("switchable.yaml"));
   REQUIRE(o.r() == 1);
   const ex sw = C(o, "fix_x0"), rho = Rho(o, "x_initial");
@@ -613,7 +613,7 @@ TEST_CASE("switchable initial value: sw (rho - value) + (1 - sw) lambda(0)", "[s
   CHECK(o.param_switch[0] == 0);
   CHECK_SAME(o, o.bc[0], X0(o, "x") - rho);
   CHECK_SAME(o, o.bc[1], XN(o, "x") - 2);
-  CHECK_SAME(o, o.bc[2], sw * (rho - 1) + (1 - sw) * L0(o, "x"));
+  CHECK_SAME(o, o.bc[2], sw * (rho - 1) - (1 - sw) * L0(o, "x"));  // dJ/drho = -lambda(0)
   CHECK(o.boundary_names[2] == "switchable x_initial");
   // The default guess runs between the switched value and the fixed end.
   CHECK_SAME(o, o.y_guess[0], 1 + o.z);
@@ -635,8 +635,8 @@ boundary:
 )"));
   CHECK(o.constant_defaults[1] == 0.0);
   const ex sw = C(o, "hit"), rho = Rho(o, "x_final"), xe = C(o, "x_end");
-  // transversality at the final end: -(lambda_N + 2 x_N).
-  CHECK_SAME(o, o.bc[2], sw * (rho - 2 * xe) + (1 - sw) * (-(LN(o, "x") + 2 * XN(o, "x"))));
+  // transversality at the final end: -(lambda_N + 2 x_N) = -dJ/drho; the row carries dJ/drho.
+  CHECK_SAME(o, o.bc[2], sw * (rho - 2 * xe) + (1 - sw) * (LN(o, "x") + 2 * XN(o, "x")));
 }
 
 TEST_CASE("named boundary parameters shared by both ends, with guesses", "[symbolic]") {

@@ -222,6 +222,16 @@ EvalStatus PointModel::SolveControls(double z) {
   return first.ok() ? Failure(COSTATE_NONFINITE, "no start for the control equations" + where) : first;
 }
 
+bool PointModel::FactoriseDgDu() {
+  row_scale_ = G_.cwiseAbs().rowwise().maxCoeff();
+  for (int i = 0; i < m_; ++i) {
+    if (!(row_scale_[i] > 0.0) || !std::isfinite(row_scale_[i])) return false;
+    row_scale_[i] = 1.0 / row_scale_[i];
+  }
+  lu_.compute(row_scale_.asDiagonal() * G_);
+  return lu_.isInvertible();
+}
+
 // The bounded damped Newton of the Discretisation (plugin/src/discretisation.cpp SolveControls).
 EvalStatus PointModel::NewtonControls(double z, const std::string& where, std::vector<double>* u_io) {
   (void)z;
@@ -259,12 +269,11 @@ EvalStatus PointModel::NewtonControls(double z, const std::string& where, std::v
     if (!st.ok()) return st;
     G_.setZero();
     for (int e = 0; e < pat.nnz(); ++e) G_(pat.row[e], pat.col[e]) = dgdu_[e];
-    lu_.compute(G_);
-    if (!lu_.isInvertible())
+    if (!FactoriseDgDu())
       return Failure(COSTATE_NONFINITE, "singular dg/du in the control equations" + where + " (Newton iteration " +
                                             std::to_string(it) + ")");
     Eigen::Map<Eigen::VectorXd> du(du_.data(), m_);
-    du = -lu_.solve(Eigen::Map<const Eigen::VectorXd>(g_.data(), m_));
+    du = -lu_.solve(row_scale_.asDiagonal() * Eigen::Map<const Eigen::VectorXd>(g_.data(), m_));
     bool small = true;
     for (int i = 0; i < m_; ++i) small = small && std::fabs(du_[i]) <= tol * (1.0 + std::fabs(u[i]));
     const double g_norm = MaxAbs(g_.data(), m_);
@@ -364,11 +373,10 @@ EvalStatus PointModel::Jacobian(double z, const double* y, const double* yp, dou
     for (int e = 0; e < pgu.nnz(); ++e) G_(pgu.row[e], pgu.col[e]) = dgdu_[e];
     B_.setZero();
     for (int e = 0; e < pgy.nnz(); ++e) B_(pgy.row[e], pgy.col[e]) = dgdy_[e];
-    lu_.compute(G_);
-    if (!lu_.isInvertible())
+    if (!FactoriseDgDu())
       return Failure(COSTATE_NONFINITE, "singular dg/du in the control equations" + where +
                                             ": the controls are not locally unique functions of y");
-    dudy_ = -lu_.solve(B_);
+    dudy_ = -lu_.solve(row_scale_.asDiagonal() * B_);
     const double* dudy = dudy_.data();
     for (size_t q = 0; q < prod_pos_.size(); ++q) values[prod_pos_[q]] += dndu_[prod_entry_[q]] * dudy[prod_dudy_[q]];
   }
