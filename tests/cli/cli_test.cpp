@@ -173,6 +173,40 @@ mesh: {intervals: 200}
                         "constant declared under 'constants:'") != std::string::npos);
 }
 
+TEST_CASE("solve: constraints_at_ends keeps a free initial node inside a path constraint", "[cli]") {
+  // A reward for a high start (-3 x(0)), x(1) = 0, x <= 1. The integral sees the constraint at the
+  // midpoints only, so without the end term x(0) rises above 1 by about 3 h / 4 (a steep first
+  // interval costs little); with it, the node obeys the constraint like the rest of the path.
+  const std::string text = R"(name: ends
+independent: t
+domain: [0, 1]
+constants: {ends: 0}
+states: [x]
+controls: [u]
+dynamics:
+  ode: {x: u}
+cost: {lagrange: u^2/2, initial: -3*x, constraints_at_ends: ends}
+constraints:
+  cap: {expr: x - 1, penalty: exterior, epsilon: 1, tolerance: 1e-3}
+boundary:
+  final: {x: 0}
+mesh: {intervals: 50}
+)";
+  const std::string model = WriteModel("constraints_at_ends", text);
+  auto start = [&](const std::string& out, const std::string& extra) {
+    fs::remove_all(Out(out));
+    Run r = Costate("solve " + model + " -o " + Out(out) + " --quiet " + extra);
+    INFO(r.output);
+    REQUIRE(r.code == 0);
+    const std::string csv = Slurp(fs::path(Out(out)) / "solution.csv");
+    const size_t first = csv.find('\n') + 1;
+    return std::stod(csv.substr(csv.find(',', first) + 1));  // x at node 0
+  };
+  const double loose = start("ends_off", ""), kept = start("ends_on", "--set ends=0.02");
+  CHECK(loose - 1 > 0.01);  // 3 h / 4 = 0.015
+  CHECK(kept - 1 < 1e-3);   // the penalty tolerance
+}
+
 TEST_CASE("solve: --set of an unknown constant is a clear error (exit 2)", "[cli]") {
   Run r = Costate("solve " + Example("pendulum_theta") + " --set masss=2 -o " + Out("bad_set") + " --quiet --force");
   CHECK(r.code == 2);
