@@ -4,7 +4,7 @@
 # costate_ring and, when ../shared/tracks/tumftm/Catalunya.csv is there, on Catalunya with the same
 # model files (--set L=<the track's length>; nothing tuned per track). Per vehicle and track:
 #   open lap      from the naive start (centre line, constant speed) through the model's continuation;
-#   periodic lap  the cyclic model from the open lap's solution, one Newton solve (--no-continuation).
+#   periodic lap  the cyclic model from the open lap's solution through its own continuation (--guess).
 # Prints per lap: lap time (the objective: the integral of 1/sdot plus the penalties), mesh points,
 # unknowns, Newton iterations per continuation phase and in total, final scaled residual, the solve's
 # time and the command's wall time (generation and compilation are cached after a model's first run).
@@ -40,16 +40,13 @@ print('%s: %s' % (label, d['status']))
 print('  lap time            %.3f s (of which penalties %.4f)' % (d['objective']['total'], d['objective']['penalty']))
 print('  mesh points         %d (%d intervals)' % (d['mesh']['intervals'] + 1, d['mesh']['intervals']))
 print('  unknowns/equations  %d (Jacobian nonzeros %d)' % (d['mesh']['unknowns'], d['mesh']['jacobian_nonzeros']))
-if d.get('continuation'):
-    phases = OrderedDict()
-    for c in d['continuation']:
-        p = phases.setdefault(c['phase'], [0, 0, 0])
-        p[0] += c['iterations']; p[1] += 1; p[2] += not c['converged']
-    for name, (it, solves, failed) in phases.items():
-        print('  phase %-22s %5d Newton iterations in %2d solves (%d failed and retried with a shorter step)' % ("'" + name + "'", it, solves, failed))
-    print('  total               %d Newton iterations' % d['total_iterations'])
-else:
-    print('  total               %d Newton iterations (one solve from the open lap)' % d['solver']['iterations'])
+phases = OrderedDict()
+for c in d.get('continuation', []):
+    p = phases.setdefault(c['phase'], [0, 0, 0])
+    p[0] += c['iterations']; p[1] += 1; p[2] += not c['converged']
+for name, (it, solves, failed) in phases.items():
+    print('  phase %-22s %5d Newton iterations in %2d solves (%d failed and retried with a shorter step)' % ("'" + name + "'", it, solves, failed))
+print('  total               %d Newton iterations' % d['total_iterations'])
 print('  final residual      %.2e (scaled)' % d['solver']['final_scaled_residual'])
 print('  wall time           %.1f s (solve %.1f s, compile %.1f s)' % (end - start, t['solve'], t['compile']))
 PY
@@ -62,7 +59,7 @@ for vehicle in "${vehicles[@]}"; do
     for lap in open periodic; do
       if [ $lap = open ]; then file=examples/$vehicle/ring.yaml; dir="$out/${vehicle}_$track"; extra=()
       else file=examples/$vehicle/ring_cyclic.yaml; dir="$out/${vehicle}_${track}_cyclic"
-        extra=(--guess "$out/${vehicle}_$track/solution.csv" --no-continuation); fi
+        extra=(--guess "$out/${vehicle}_$track/solution.csv"); fi
       start=$(date +%s.%N)
       "$costate" solve "$file" "${args[@]}" "${extra[@]}" -o "$dir" > "$dir.log" 2>&1 || { tail -5 "$dir.log"; }
       end=$(date +%s.%N)

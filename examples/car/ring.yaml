@@ -105,12 +105,12 @@ boundary:
 guess:
   states: {u: 30, Fx: cD*30^2}
 mesh: {intervals: 1500}
-continuation:
-  - name: leave the centre line
-    blend: {tyre_mf: [0, 0], w_time: [0, 1], w_track: [1e-2, 1e-6], adherence_front_tolerance: [0.1, 0.1], adherence_rear_tolerance: [0.1, 0.1], road_tolerance: [0.1, 0.1], jdelta_epsilon: [1e-2, 1e-2], jF_epsilon: [1e-2, 1e-2]}
-  - name: magic-formula tyres
-    blend: {tyre_mf: [0, 1]}
-  - name: tighten the penalties
-    blend: {w_track: [1e-6, 0], adherence_front_tolerance: [0.1, 1e-2], adherence_rear_tolerance: [0.1, 1e-2], road_tolerance: [0.1, 0.01]}
-  - name: sharpen the rates
-    blend: {jdelta_epsilon: [1e-2, 1e-3], jF_epsilon: [1e-2, 1e-3]}
+continuation:   # open lap
+  - name: leave the centre line   # open lap
+    blend: {tyre_mf: [0, 0], w_time: [0, 1], w_track: [1e-2, 1e-6], adherence_front_tolerance: [0.1, 0.1], adherence_rear_tolerance: [0.1, 0.1], road_tolerance: [0.1, 0.1], jdelta_epsilon: [1e-2, 1e-2], jF_epsilon: [1e-2, 1e-2]}   # open lap
+  - name: magic-formula tyres   # open lap
+    blend: {tyre_mf: [0, 1]}   # open lap
+  - name: tighten the penalties   # open lap
+    blend: {w_track: [1e-6, 0], adherence_front_tolerance: [0.1, 1e-2], adherence_rear_tolerance: [0.1, 1e-2], road_tolerance: [0.1, 0.01]}   # open lap
+  - name: sharpen the rates   # open lap
+    blend: {jdelta_epsilon: [1e-2, 1e-3], jF_epsilon: [1e-2, 1e-3]}   # open lap

@@ -1,11 +1,13 @@
 # Minimum lap time of a single-track (bicycle) race car: the PERIODIC lap (every state the same at the
 # end as at the start, their common value free: a lap of a race) of the embedded circuit costate_ring.
 # The same model as ring.yaml (the open lap, where everything is explained) but for the lines marked
-# "# periodic lap" here and "# open lap" there; a test checks that. From the naive start its continuation
-# does not converge (it stalls while the penalties tighten): solve the open lap, then this file from it:
+# "# periodic lap" here and "# open lap" there; a test checks that. It is solved from the open lap: its
+# continuation (at the end) loosens the penalties to the open lap's first-phase values and tightens
+# them again (from the naive start the open lap's phases stall at s = 0.5 of the tightening; straight
+# from the open lap, without this continuation, Newton fails on Catalunya):
 #
 #   costate solve examples/car/ring.yaml $DATA -o out/car_ring
-#   costate solve examples/car/ring_cyclic.yaml $DATA -o out/car_ring_cyclic --guess out/car_ring/solution.csv --no-continuation
+#   costate solve examples/car/ring_cyclic.yaml $DATA -o out/car_ring_cyclic --guess out/car_ring/solution.csv
 #
 #   costate track export embedded:costate_ring -o ring
 #   costate solve examples/car/ring.yaml --data kappa=ring/kappa.csv --data wL=ring/wL.csv \
@@ -108,12 +110,7 @@ boundary:
 guess:
   states: {u: 30, Fx: cD*30^2}
 mesh: {intervals: 1500}
-continuation:
-  - name: leave the centre line
-    blend: {tyre_mf: [0, 0], w_time: [0, 1], w_track: [1e-2, 1e-6], adherence_front_tolerance: [0.1, 0.1], adherence_rear_tolerance: [0.1, 0.1], road_tolerance: [0.1, 0.1], jdelta_epsilon: [1e-2, 1e-2], jF_epsilon: [1e-2, 1e-2]}
-  - name: magic-formula tyres
-    blend: {tyre_mf: [0, 1]}
-  - name: tighten the penalties
-    blend: {w_track: [1e-6, 0], adherence_front_tolerance: [0.1, 1e-2], adherence_rear_tolerance: [0.1, 1e-2], road_tolerance: [0.1, 0.01]}
-  - name: sharpen the rates
-    blend: {jdelta_epsilon: [1e-2, 1e-3], jF_epsilon: [1e-2, 1e-3]}
+continuation:   # periodic lap
+  # from the open lap's solution (--guess): the penalties loosened, then tightened again   # periodic lap
+  - name: from the open lap   # periodic lap
+    blend: {adherence_front_tolerance: [0.1, 1e-2], adherence_rear_tolerance: [0.1, 1e-2], road_tolerance: [0.1, 0.01], jdelta_epsilon: [1e-2, 1e-3], jF_epsilon: [1e-2, 1e-3]}   # periodic lap

@@ -1,12 +1,14 @@
 # The PERIODIC lap of the embedded circuit costate_ring by the motorcycle of ring.yaml (the open lap,
 # where everything is explained; it is u_curve.yaml's model): every state the same at the end as at the
 # start, their common value free. Only the lines marked "# periodic lap" here and "# open lap" there
-# differ (tests/laps laps_models_agree). From the naive start the continuation stalls (s = 0.25 of its
-# first phase): solve the open lap, then this file from it in one Newton solve:
+# differ (tests/laps laps_models_agree). From the naive start the open lap's continuation stalls (s = 0.25
+# of its first phase), so this file is solved from the open lap: its continuation (at the end) loosens
+# the penalties to the open lap's first-phase values and tightens them again (straight from the open
+# lap, Newton fails):
 #
 #   costate solve examples/motorcycle/ring.yaml $DATA -o out/motorcycle_ring
 #   costate solve examples/motorcycle/ring_cyclic.yaml $DATA -o out/motorcycle_ring_cyclic \
-#       --guess out/motorcycle_ring/solution.csv --no-continuation
+#       --guess out/motorcycle_ring/solution.csv
 name: motorcycle_ring_cyclic
 independent: s
 domain: [0, L]
@@ -80,10 +82,7 @@ boundary:
 guess:
   states: {u: u0, Fx: cD*u0^2}
 mesh: {intervals: 1500}   # ring
-continuation:
-  - name: leave the centre line
-    blend: {w_time: [0, 1], w_track: [1e-2, 1e-6], adherence_front_tolerance: [0.1, 0.1], adherence_rear_tolerance: [0.1, 0.1], road_tolerance: [0.1, 0.1], jdelta_epsilon: [1e-2, 1e-2], jF_epsilon: [1e-2, 1e-2]}
-  - name: tighten the penalties
-    blend: {w_track: [1e-6, 0], adherence_front_tolerance: [0.1, 1e-2], adherence_rear_tolerance: [0.1, 1e-2], road_tolerance: [0.1, 0.01]}
-  - name: sharpen the rates
-    blend: {jdelta_epsilon: [1e-2, 1e-3], jF_epsilon: [1e-2, 1e-3]}
+continuation:   # periodic lap
+  # from the open lap's solution (--guess): the penalties loosened, then tightened again   # periodic lap
+  - name: from the open lap   # periodic lap
+    blend: {adherence_front_tolerance: [0.1, 1e-2], adherence_rear_tolerance: [0.1, 1e-2], road_tolerance: [0.1, 0.01], jdelta_epsilon: [1e-2, 1e-3], jF_epsilon: [1e-2, 1e-3]}   # periodic lap

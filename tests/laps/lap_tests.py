@@ -197,20 +197,19 @@ def phases(summary):
 
 def cmd_vehicle(args):
     """A vehicle's open lap from the naive start (its continuation), then its periodic lap
-    (MODEL_cyclic) from the open one; both converged to the scaled residual 1e-10. With --faster
+    (MODEL_cyclic) from the open one (its own continuation); both converged to the scaled residual 1e-10. With --faster
     NAME=VALUE: the open lap with that constant changed (from the naive start too) is faster. With
     --point-mass: the periodic lap is not faster than the point mass's (examples/laps, same car data)."""
     lap = Lap(args)
     root = os.path.join(args.work, 'vehicle', args.model.replace('/', '_'))
     failures = []
     open_lap = lap.solve(os.path.join(root, 'open'), solver='newton')
-    periodic = lap.solve(os.path.join(root, 'periodic'), ['--guess', os.path.join(root, 'open', 'solution.csv'),
-                                                           '--no-continuation'], model=args.model + '_cyclic', solver='newton')
+    periodic = lap.solve(os.path.join(root, 'periodic'), ['--guess', os.path.join(root, 'open', 'solution.csv')],
+                         model=args.model + '_cyclic', solver='newton')
     for name, s in (('open', open_lap), ('periodic', periodic)):
         r = s['solver']['final_scaled_residual']
         print('%s lap: %.4f s, %d unknowns, %d Newton iterations (%s), scaled residual %.1e, %.1f s wall' %
-              (name, lap_seconds(s), s['mesh']['unknowns'], s['total_iterations'] if s.get('continuation') else s['solver']['iterations'],
-               phases(s) or 'one solve from the open lap', r, s['wall']))
+              (name, lap_seconds(s), s['mesh']['unknowns'], s['total_iterations'], phases(s), r, s['wall']))
         if not r <= 1e-10:
             failures.append('%s lap residual %.1e above 1e-10' % (name, r))
     for change in args.faster:

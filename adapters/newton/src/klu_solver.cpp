@@ -55,6 +55,7 @@ KluSolver::KluSolver(const LinearSolverOptions& options) : impl_(std::make_uniqu
   impl_->options = options;
   klu_defaults(&impl_->common);
   impl_->common.tol = options.pivot_tolerance;
+  impl_->common.ordering = options.ordering == LinearSolverOptions::Ordering::kAmd ? 0 : 1;
   // Stop at the first zero pivot: the factors would be useless and Common.singular_col is what
   // the caller wants to know.
   impl_->common.halt_if_singular = 1;

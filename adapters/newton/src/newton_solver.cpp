@@ -363,7 +363,8 @@ void NewtonSolver::set_options(const NewtonOptions& options) {
   const LinearSolverOptions& b = options_.linear_solver_options;
   const bool changed = a.reuse_pivot_order != b.reuse_pivot_order ||
                        a.refactor_quality_ratio != b.refactor_quality_ratio ||
-                       a.pivot_tolerance != b.pivot_tolerance || a.singular_rcond != b.singular_rcond;
+                       a.pivot_tolerance != b.pivot_tolerance || a.singular_rcond != b.singular_rcond ||
+                       a.ordering != b.ordering;
   options_ = options;
   if (!linear_solver_given_ && (rebuild || changed)) {
     linear_solver_.reset();

@@ -34,6 +34,14 @@ NewtonBackend::NewtonBackend() {
       "linear_solver", {"klu", "umfpack"}, [&o](const std::string& v) { FromString(v, &o.linear_solver); },
       [&o] { return std::string(ToString(o.linear_solver)); }, "sparse LU of the Newton matrix (method.md section 4)");
   table_.AddDouble("pivot_tolerance", &o.linear_solver_options.pivot_tolerance, "partial pivoting threshold of the LU");
+  table_.AddChoice(
+      "ordering", {"colamd", "amd"},
+      [&o](const std::string& v) {
+        o.linear_solver_options.ordering =
+            v == "amd" ? LinearSolverOptions::Ordering::kAmd : LinearSolverOptions::Ordering::kColamd;
+      },
+      [&o] { return std::string(o.linear_solver_options.ordering == LinearSolverOptions::Ordering::kAmd ? "amd" : "colamd"); },
+      "klu's fill-reducing column ordering (colamd: also for periodic laps; amd: KLU's own default)");
 }
 
 NewtonBackend::~NewtonBackend() = default;

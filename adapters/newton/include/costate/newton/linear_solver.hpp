@@ -52,6 +52,12 @@ struct LinearSolverOptions {
   // Partial pivoting threshold (KLU Common.tol, UMFPACK PIVOT_TOLERANCE): a diagonal pivot is
   // preferred while it is at least this fraction of the largest entry of its column.
   double pivot_tolerance = 1e-3;
+  // KLU's fill-reducing column ordering. COLAMD orders the columns for the unsymmetric matrix with
+  // row pivoting; AMD orders A + A^T assuming diagonal pivots. On the Jacobian of a periodic lap
+  // (boundary rows coupling both ends, weak diagonals) AMD's factors are about 15 times dearer;
+  // on an open lap the two cost the same (bench figures in examples/car/README.md).
+  enum class Ordering { kAmd, kColamd };
+  Ordering ordering = Ordering::kColamd;
   // After a full factorisation, report kSingular when the reciprocal condition estimate is below
   // this value. 0 reports only exact zero pivots, which is what the libraries detect themselves.
   double singular_rcond = 0.0;
