@@ -4,7 +4,8 @@
 # costate_ring and, when ../shared/tracks/tumftm/Catalunya.csv is there, on Catalunya with the same
 # model files (--set L=<the track's length>; nothing tuned per track). Per vehicle and track:
 #   open lap      from the naive start (centre line, constant speed) through the model's continuation;
-#   periodic lap  the cyclic model from the open lap's solution through its own continuation (--guess).
+#   periodic lap  the cyclic model from the open lap's solution: one Newton solve (--no-continuation), and
+#                 when that fails, the cyclic file's continuation (penalties loosened, then tightened).
 # Prints per lap: lap time (the objective: the integral of 1/sdot plus the penalties), mesh points,
 # unknowns, Newton iterations per continuation phase and in total, final scaled residual, the solve's
 # time and the command's wall time (generation and compilation are cached after a model's first run).
@@ -61,7 +62,13 @@ for vehicle in "${vehicles[@]}"; do
       else file=examples/$vehicle/ring_cyclic.yaml; dir="$out/${vehicle}_${track}_cyclic"
         extra=(--guess "$out/${vehicle}_$track/solution.csv"); fi
       start=$(date +%s.%N)
-      "$costate" solve "$file" "${args[@]}" "${extra[@]}" -o "$dir" > "$dir.log" 2>&1 || { tail -5 "$dir.log"; }
+      if [ $lap = periodic ]; then
+        "$costate" solve "$file" "${args[@]}" "${extra[@]}" --no-continuation -o "$dir" > "$dir.log" 2>&1 ||
+          { echo "  (one Newton solve from the open lap failed: the continuation follows)"
+            "$costate" solve "$file" "${args[@]}" "${extra[@]}" -o "$dir" > "$dir.log" 2>&1 || tail -5 "$dir.log"; }
+      else
+        "$costate" solve "$file" "${args[@]}" "${extra[@]}" -o "$dir" > "$dir.log" 2>&1 || tail -5 "$dir.log"
+      fi
       end=$(date +%s.%N)
       report "$dir" "$vehicle, $track, $lap lap" "$start" "$end"
       if [ -n "${LAP_PLOTS:-}" ]; then

@@ -1,13 +1,15 @@
 # Minimum lap time of a single-track (bicycle) race car: the PERIODIC lap (every state the same at the
 # end as at the start, their common value free: a lap of a race) of the embedded circuit costate_ring.
 # The same model as ring.yaml (the open lap, where everything is explained) but for the lines marked
-# "# periodic lap" here and "# open lap" there; a test checks that. It is solved from the open lap: its
-# continuation (at the end) loosens the penalties to the open lap's first-phase values and tightens
-# them again (from the naive start the open lap's phases stall at s = 0.5 of the tightening; straight
-# from the open lap, without this continuation, Newton fails on Catalunya):
+# "# periodic lap" here and "# open lap" there; a test checks that. It is solved from the open lap (from
+# the naive start the open lap's phases stall at s = 0.5 of the tightening): one Newton solve, and
+# where that fails (this car on costate_ring at 1000 intervals), this file's continuation, which
+# loosens the penalties to the open lap's first-phase values and tightens them again:
 #
 #   costate solve examples/car/ring.yaml $DATA -o out/car_ring
-#   costate solve examples/car/ring_cyclic.yaml $DATA -o out/car_ring_cyclic --guess out/car_ring/solution.csv
+#   costate solve examples/car/ring_cyclic.yaml $DATA -o out/car_ring_cyclic --guess out/car_ring/solution.csv \
+#       --no-continuation      # if this fails: the same without --no-continuation
+# The periodic lap has no ends (node 0 is node N, inside the loop), so no constraints_at_ends.
 #
 #   costate track export embedded:costate_ring -o ring
 #   costate solve examples/car/ring.yaml --data kappa=ring/kappa.csv --data wL=ring/wL.csv \
@@ -94,7 +96,6 @@ dynamics:
     - der(delta) - delta_rate*jdelta/sdot
     - der(Fx) - Fx_rate*jF/sdot
 cost:
-  constraints_at_ends: 1   # m: a free end node obeys the constraints too (seed paper, section 3)
   lagrange: w_time/sdot + w_track*((n/n_ref)^2 + ((u - u_ref)/u_ref)^2)
 controls_bounds:
   jdelta: {min: -1, max: 1, penalty: cos_log, epsilon: 1e-3, tolerance: 1e-2}

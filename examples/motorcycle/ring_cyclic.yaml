@@ -2,13 +2,14 @@
 # where everything is explained; it is u_curve.yaml's model): every state the same at the end as at the
 # start, their common value free. Only the lines marked "# periodic lap" here and "# open lap" there
 # differ (tests/laps laps_models_agree). From the naive start the open lap's continuation stalls (s = 0.25
-# of its first phase), so this file is solved from the open lap: its continuation (at the end) loosens
-# the penalties to the open lap's first-phase values and tightens them again (straight from the open
-# lap, Newton fails):
+# of its first phase), so this file is solved from the open lap: one Newton solve, and where that
+# fails, this file's continuation, which loosens the penalties to the open lap's first-phase values
+# and tightens them again:
 #
 #   costate solve examples/motorcycle/ring.yaml $DATA -o out/motorcycle_ring
 #   costate solve examples/motorcycle/ring_cyclic.yaml $DATA -o out/motorcycle_ring_cyclic \
-#       --guess out/motorcycle_ring/solution.csv
+#       --guess out/motorcycle_ring/solution.csv --no-continuation   # if this fails: without --no-continuation
+# The periodic lap has no ends (node 0 is node N, inside the loop), so no constraints_at_ends.
 name: motorcycle_ring_cyclic
 independent: s
 domain: [0, L]
@@ -63,7 +64,6 @@ dynamics:
     - der(delta) - delta_rate*jdelta/sdot
     - der(Fx) - Fx_rate*jF/sdot
 cost:
-  constraints_at_ends: 1   # m: a free end node obeys the constraints too (seed paper, section 3)
   lagrange: w_time/sdot + w_track*((n/n_ref)^2 + ((u - u_ref)/u_ref)^2)
 controls_bounds:
   jdelta: {min: -1, max: 1, penalty: cos_log, epsilon: 1e-3, tolerance: 1e-2}

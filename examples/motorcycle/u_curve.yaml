@@ -89,7 +89,7 @@ dynamics:
     - der(delta) - delta_rate*jdelta/sdot
     - der(Fx) - Fx_rate*jF/sdot
 cost:
-  constraints_at_ends: 1   # m: a free end node obeys the constraints too (seed paper, section 3)
+  constraints_at_ends: 1   # m: a free end node obeys the constraints too (seed paper, section 3)   # open lap
   lagrange: w_time/sdot + w_track*((n/n_ref)^2 + ((u - u_ref)/u_ref)^2)
 controls_bounds:
   jdelta: {min: -1, max: 1, penalty: cos_log, epsilon: 1e-3, tolerance: 1e-2}

@@ -46,7 +46,7 @@ class Lap:
         return ['--data', 'kappa=%s/kappa.csv' % self.ring, '--data', 'wL=%s/wL.csv' % self.ring,
                 '--data', 'wR=%s/wR.csv' % self.ring]
 
-    def solve(self, out, extra=(), mesh=None, model=None, solver=None):
+    def solve(self, out, extra=(), mesh=None, model=None, solver=None, may_fail=False):
         cmd = [self.args.costate, 'solve', model_path(model or self.args.model)] + self.data() + [
             '--mesh', str(mesh or self.args.mesh), '--solver', solver or self.args.solver, '-o', out, '--force', '--quiet'] + list(extra)
         rc, text, wall = run(cmd)
@@ -54,6 +54,8 @@ class Lap:
         if os.path.exists(os.path.join(out, 'summary.json')):
             summary = json.load(open(os.path.join(out, 'summary.json')))
         ok = rc == 0 and summary is not None and summary.get('status') == 'converged'
+        if not ok and may_fail:
+            return None
         if not ok:
             print(text[-3000:])
             raise SystemExit('FAIL: %s did not converge (exit %d)' % (' '.join(cmd), rc))
@@ -197,15 +199,22 @@ def phases(summary):
 
 def cmd_vehicle(args):
     """A vehicle's open lap from the naive start (its continuation), then its periodic lap
-    (MODEL_cyclic) from the open one (its own continuation); both converged to the scaled residual 1e-10. With --faster
+    (MODEL_cyclic) from the open one (one Newton solve, else its own continuation); both converged to
+    the scaled residual 1e-10. With --faster
     NAME=VALUE: the open lap with that constant changed (from the naive start too) is faster. With
     --point-mass: the periodic lap is not faster than the point mass's (examples/laps, same car data)."""
     lap = Lap(args)
     root = os.path.join(args.work, 'vehicle', args.model.replace('/', '_'))
     failures = []
     open_lap = lap.solve(os.path.join(root, 'open'), solver='newton')
-    periodic = lap.solve(os.path.join(root, 'periodic'), ['--guess', os.path.join(root, 'open', 'solution.csv')],
-                         model=args.model + '_cyclic', solver='newton')
+    # The periodic lap from the open one: one Newton solve, and when that fails, the cyclic file's
+    # continuation (penalties loosened, then tightened again) from the open lap.
+    start = ['--guess', os.path.join(root, 'open', 'solution.csv')]
+    periodic = lap.solve(os.path.join(root, 'periodic'), start + ['--no-continuation'], model=args.model + '_cyclic',
+                         solver='newton', may_fail=True)
+    if periodic is None:
+        print('periodic lap: one Newton solve from the open lap failed; the continuation from it follows')
+        periodic = lap.solve(os.path.join(root, 'periodic'), start, model=args.model + '_cyclic', solver='newton')
     for name, s in (('open', open_lap), ('periodic', periodic)):
         r = s['solver']['final_scaled_residual']
         print('%s lap: %.4f s, %d unknowns, %d Newton iterations (%s), scaled residual %.1e, %.1f s wall' %

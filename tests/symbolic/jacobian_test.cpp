@@ -728,7 +728,7 @@ TEST_CASE("constants are run-time inputs: changing one changes the results witho
     CHECK(bc[2] == Approx(0.25));
     bp.c = {0.0};
     REQUIRE(Eval(m.eval_bc, bp, bc) == 0);
-    CHECK(bc[2] == Approx(0.3));
+    CHECK(bc[2] == Approx(-0.3));  // dJ/dx(0) = -lambda(0): the row of a free x(0), with the sign of a penalty homotopy
   }
 }
 
