@@ -38,7 +38,7 @@ set_tests_properties(motorcycle_u_curve PROPERTIES LABELS laps TIMEOUT 600)
 
 # The single-track car and the motorcycle on the embedded circuit (examples/car/, examples/motorcycle/):
 # the open lap from the naive start through the model's continuation, then the periodic lap from it,
-# both to the scaled residual 1e-10; the car also faster with more grip and more power (each from the
+# both to the scaled residual 1e-10 and passing costate verify --direct; the car also faster with more grip and more power (each from the
 # naive start) and not faster than the point mass of the same car data (its periodic lap).
 add_test(NAME laps_car COMMAND ${COSTATE_LAPS_PYTHON} ${laps_driver} vehicle ${laps_work} car/ring --mesh 1500
   --faster mu=1.05 P=253000 --point-mass ${laps_cli})

@@ -200,7 +200,7 @@ def phases(summary):
 def cmd_vehicle(args):
     """A vehicle's open lap from the naive start (its continuation), then its periodic lap
     (MODEL_cyclic) from the open one (one Newton solve, else its own continuation); both converged to
-    the scaled residual 1e-10. With --faster
+    the scaled residual 1e-10 and passing costate verify --direct. With --faster
     NAME=VALUE: the open lap with that constant changed (from the naive start too) is faster. With
     --point-mass: the periodic lap is not faster than the point mass's (examples/laps, same car data)."""
     lap = Lap(args)
@@ -221,6 +221,11 @@ def cmd_vehicle(args):
               (name, lap_seconds(s), s['mesh']['unknowns'], s['total_iterations'], phases(s), r, s['wall']))
         if not r <= 1e-10:
             failures.append('%s lap residual %.1e above 1e-10' % (name, r))
+        # The same midpoint NLP in Ipopt (costate verify --direct), polished from the solve's point.
+        rc, text, wall = run([args.costate, 'verify', '--direct', os.path.join(root, name)] + lap.data())
+        print('  ' + '\n  '.join(line for line in text.strip().split('\n') if line.startswith(('ipopt:', 'objective:', 'passed', 'failed'))))
+        if rc != 0:
+            failures.append('%s lap: costate verify --direct failed (exit %d)' % (name, rc))
     for change in args.faster:
         name = change.split('=')[0]
         s = lap.solve(os.path.join(root, 'faster_' + name), ['--set', change], solver='newton')
