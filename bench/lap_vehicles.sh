@@ -4,8 +4,9 @@
 # costate_ring and, when ../shared/tracks/tumftm/Catalunya.csv is there, on Catalunya with the same
 # model files (--set L=<the track's length>; nothing tuned per track). Per vehicle and track:
 #   open lap      from the naive start (centre line, constant speed) through the model's continuation;
-#   periodic lap  the cyclic model from the open lap's solution: one Newton solve (--no-continuation), and
-#                 when that fails, the cyclic file's continuation (penalties loosened, then tightened).
+#   periodic lap  the open lap restarted at its own final speed (a continuation of u0 from the open lap),
+#                 then the cyclic model from it: one Newton solve (--no-continuation), and when that
+#                 fails, the cyclic file's continuation (penalties loosened, then tightened).
 # Prints per lap: lap time (the objective: the integral of 1/sdot plus the penalties), mesh points,
 # unknowns, Newton iterations per continuation phase and in total, final scaled residual, the solve's
 # time and the command's wall time (generation and compilation are cached after a model's first run).
@@ -63,6 +64,15 @@ for vehicle in "${vehicles[@]}"; do
         extra=(--guess "$out/${vehicle}_$track/solution.csv"); fi
       start=$(date +%s.%N)
       if [ $lap = periodic ]; then
+        # the open lap restarted at its own final speed (a continuation of u0), then the periodic lap from it
+        open_dir="$out/${vehicle}_$track"
+        final_u=$(/usr/bin/python3 -c "import csv,sys; r=list(csv.DictReader(open(sys.argv[1]))); print(r[-1]['u'])" "$open_dir/solution.csv")
+        u0=$(/usr/bin/python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['constants']['u0'])" "$open_dir/summary.json")
+        "$costate" solve examples/$vehicle/ring.yaml "${args[@]}" --guess "$open_dir/solution.csv" \
+          --continuation "u0=$u0:$final_u" -o "${open_dir}_restarted" > "${open_dir}_restarted.log" 2>&1 || tail -5 "${open_dir}_restarted.log"
+        report "${open_dir}_restarted" "$vehicle, $track, open lap restarted at its final speed $final_u m/s" "$start" "$(date +%s.%N)"
+        extra=(--guess "${open_dir}_restarted/solution.csv")
+        start=$(date +%s.%N)
         "$costate" solve "$file" "${args[@]}" "${extra[@]}" --no-continuation -o "$dir" > "$dir.log" 2>&1 ||
           { echo "  (one Newton solve from the open lap failed: the continuation follows)"
             "$costate" solve "$file" "${args[@]}" "${extra[@]}" -o "$dir" > "$dir.log" 2>&1 || tail -5 "$dir.log"; }

@@ -1,19 +1,18 @@
 # Minimum lap time of a single-track (bicycle) race car: the PERIODIC lap (every state the same at the
 # end as at the start, their common value free: a lap of a race) of the embedded circuit costate_ring.
 # The same model as ring.yaml (the open lap, where everything is explained) but for the lines marked
-# "# periodic lap" here and "# open lap" there; a test checks that. It is solved from the open lap (from
-# the naive start the open lap's phases stall at s = 0.5 of the tightening): one Newton solve, and
-# where that fails (this car on costate_ring at 1000 intervals), this file's continuation, which
-# loosens the penalties to the open lap's first-phase values and tightens them again:
+# "# periodic lap" here and "# open lap" there; a test checks that. From the naive start the open lap's
+# phases stall (s = 0.5 of the tightening), so it is solved from the open lap (docs/method.md section 8):
 #
-#   costate solve examples/car/ring.yaml $DATA -o out/car_ring
-#   costate solve examples/car/ring_cyclic.yaml $DATA -o out/car_ring_cyclic --guess out/car_ring/solution.csv \
-#       --no-continuation      # if this fails: the same without --no-continuation
-# The periodic lap has no ends (node 0 is node N, inside the loop), so no constraints_at_ends.
+#   costate solve examples/car/ring.yaml $DATA -o out/car_ring                      # the open lap
+#   costate solve examples/car/ring.yaml $DATA -o out/car_ring_u --guess out/car_ring/solution.csv \
+#       --continuation u0=30:U         # restarted at its own final speed U (the last u of the open lap)
+#   costate solve examples/car/ring_cyclic.yaml $DATA -o out/car_ring_cyclic \
+#       --guess out/car_ring_u/solution.csv --no-continuation      # if this fails: without --no-continuation
 #
-#   costate track export embedded:costate_ring -o ring
-#   costate solve examples/car/ring.yaml --data kappa=ring/kappa.csv --data wL=ring/wL.csv \
-#       --data wR=ring/wR.csv -o out/car_ring
+# (without --no-continuation this file's continuation runs: it loosens the penalties to the open lap's
+# first-phase values and tightens them again). A periodic lap has no ends (node 0 is node N, inside the
+# loop), so no constraints_at_ends.
 #
 # Model, in the road's curvilinear coordinates (method.md section 8; written like
 # examples/motorcycle/ring.yaml without roll): lateral offset n (to the left), heading alpha relative to

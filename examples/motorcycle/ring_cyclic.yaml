@@ -2,14 +2,17 @@
 # where everything is explained; it is u_curve.yaml's model): every state the same at the end as at the
 # start, their common value free. Only the lines marked "# periodic lap" here and "# open lap" there
 # differ (tests/laps laps_models_agree). From the naive start the open lap's continuation stalls (s = 0.25
-# of its first phase), so this file is solved from the open lap: one Newton solve, and where that
-# fails, this file's continuation, which loosens the penalties to the open lap's first-phase values
-# and tightens them again:
+# of its first phase), so this file is solved from the open lap (docs/method.md section 8):
 #
-#   costate solve examples/motorcycle/ring.yaml $DATA -o out/motorcycle_ring
+#   costate solve examples/motorcycle/ring.yaml $DATA -o out/motorcycle_ring                  # the open lap
+#   costate solve examples/motorcycle/ring.yaml $DATA -o out/motorcycle_ring_u \
+#       --guess out/motorcycle_ring/solution.csv --continuation u0=30:U   # restarted at its final speed U
 #   costate solve examples/motorcycle/ring_cyclic.yaml $DATA -o out/motorcycle_ring_cyclic \
-#       --guess out/motorcycle_ring/solution.csv --no-continuation   # if this fails: without --no-continuation
-# The periodic lap has no ends (node 0 is node N, inside the loop), so no constraints_at_ends.
+#       --guess out/motorcycle_ring_u/solution.csv --no-continuation   # if this fails: without --no-continuation
+#
+# (without --no-continuation this file's continuation runs: it loosens the penalties to the open lap's
+# first-phase values and tightens them again). A periodic lap has no ends (node 0 is node N, inside the
+# loop), so no constraints_at_ends.
 name: motorcycle_ring_cyclic
 independent: s
 domain: [0, L]

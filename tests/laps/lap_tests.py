@@ -207,9 +207,17 @@ def cmd_vehicle(args):
     root = os.path.join(args.work, 'vehicle', args.model.replace('/', '_'))
     failures = []
     open_lap = lap.solve(os.path.join(root, 'open'), solver='newton')
-    # The periodic lap from the open one: one Newton solve, and when that fails, the cyclic file's
-    # continuation (penalties loosened, then tightened again) from the open lap.
-    start = ['--guess', os.path.join(root, 'open', 'solution.csv')]
+    # The periodic lap from the open one (docs/method.md section 8): the open lap restarted at its own
+    # final speed (a continuation of u0), whose start is then nearly periodic; from it one Newton
+    # solve, and when that fails, the cyclic file's continuation (penalties loosened, then tightened).
+    rows = open(os.path.join(root, 'open', 'solution.csv')).read().strip().split('\n')
+    final_u = float(rows[-1].split(',')[rows[0].split(',').index('u')])
+    restarted = lap.solve(os.path.join(root, 'open_at_final_speed'), [
+        '--guess', os.path.join(root, 'open', 'solution.csv'),
+        '--continuation', 'u0=%.17g:%.17g' % (open_lap['constants']['u0'], final_u)], solver='newton')
+    print('open lap restarted at its final speed %.3f m/s: %.4f s, %d Newton iterations' %
+          (final_u, lap_seconds(restarted), restarted['total_iterations']))
+    start = ['--guess', os.path.join(root, 'open_at_final_speed', 'solution.csv')]
     periodic = lap.solve(os.path.join(root, 'periodic'), start + ['--no-continuation'], model=args.model + '_cyclic',
                          solver='newton', may_fail=True)
     if periodic is None:
