@@ -753,11 +753,9 @@ Ocp ParseModel(const std::string& path) {
   ex ends_length = 0;
   if (cost["constraints_at_ends"]) {
     ends_length = parse(cost["constraints_at_ends"], "constraints_at_ends");
-    for (const auto* group : {&ocp.x, &ocp.u, &ocp.d})
-      if (depends_on_any(ends_length, *group) >= 0)
-        reader.Fail(cost["constraints_at_ends"], "constraints_at_ends is a length: a number or constants only");
-    if (ends_length.has(expander.z_original))
-      reader.Fail(cost["constraints_at_ends"], "constraints_at_ends is a length: a number or constants only");
+    bool constant = !ends_length.has(expander.z_original);
+    for (const auto* group : {&ocp.x, &ocp.u, &ocp.d}) constant = constant && depends_on_any(ends_length, *group) < 0;
+    if (!constant) reader.Fail(cost["constraints_at_ends"], "constraints_at_ends is a length: a number or constants only");
   }
   auto endpoint = [&](const char* key, const std::vector<GiNaC::realsymbol>& at, const std::vector<GiNaC::realsymbol>& data_at,
                       const ex& z_end) -> ex {

@@ -96,9 +96,7 @@ Discretisation::Discretisation(Problem problem, Mesh mesh, DataTables data, Disc
   nc_ = problem_.NumConstants();
   const int intervals = mesh_.Intervals();
   size_ = ny_ * (intervals + 1) + r_;
-  constants_ = problem_.DefaultConstants();
-  // With `domain: [0, L]` the mesh says how long the domain is, and L takes its end.
-  if (problem_.DomainConstant() >= 0) constants_[problem_.DomainConstant()] = mesh_.End();
+  ResetConstants();
 
   const double begin = problem_.MeshBegin(), end = problem_.MeshEnd(constants_);
   const double tol = 1e-12 * std::max({std::fabs(begin), std::fabs(end), end - begin});
@@ -459,6 +457,7 @@ void Discretisation::SetConstants(const std::vector<double>& values) {
 
 void Discretisation::ResetConstants() {
   constants_ = problem_.DefaultConstants();
+  // With `domain: [0, L]` the mesh says how long the domain is, and L takes its end.
   if (problem_.DomainConstant() >= 0) constants_[problem_.DomainConstant()] = mesh_.End();
 }
 

@@ -46,6 +46,10 @@ class Lap:
         return ['--data', 'kappa=%s/kappa.csv' % self.ring, '--data', 'wL=%s/wL.csv' % self.ring,
                 '--data', 'wR=%s/wR.csv' % self.ring]
 
+    def verify_direct(self, out, quiet=False):
+        """costate verify --direct of the solve in OUT (Ipopt on its mesh): (exit code, output, wall time)."""
+        return run([self.args.costate, 'verify', '--direct', out] + self.data() + (['--quiet'] if quiet else []))
+
     def solve(self, out, extra=(), mesh=None, model=None, solver=None, may_fail=False):
         cmd = [self.args.costate, 'solve', model_path(model or self.args.model)] + self.data() + [
             '--mesh', str(mesh or self.args.mesh), '--solver', solver or self.args.solver, '-o', out, '--force', '--quiet'] + list(extra)
@@ -78,18 +82,18 @@ def cmd_export(args):
     return rc
 
 
-def model_body(name, marker, folder='laps'):
+def model_body(name, marker):
     """The model file from its name: line on, without the name and the lines ending in MARKER."""
-    lines = open(os.path.join(ROOT, 'examples', folder, name + '.yaml')).read().split('\n')
+    lines = open(model_path(name)).read().split('\n')
     start = next(i for i, line in enumerate(lines) if line.startswith('name:'))
     return [line for line in lines[start + 1:] if not line.rstrip().endswith(marker)]
 
 
 def cmd_agree(args):
-    pairs = [(('point_mass_ring', '# open lap', 'laps'), ('point_mass_ring_cyclic', '# periodic lap', 'laps')),
-             (('u_curve', '# U-curve', 'motorcycle'), ('ring', '# ring', 'motorcycle')),
-             (('ring', '# open lap', 'motorcycle'), ('ring_cyclic', '# periodic lap', 'motorcycle')),
-             (('ring', '# open lap', 'car'), ('ring_cyclic', '# periodic lap', 'car'))]
+    pairs = [(('laps/point_mass_ring', '# open lap'), ('laps/point_mass_ring_cyclic', '# periodic lap')),
+             (('motorcycle/u_curve', '# U-curve'), ('motorcycle/ring', '# ring')),
+             (('motorcycle/ring', '# open lap'), ('motorcycle/ring_cyclic', '# periodic lap')),
+             (('car/ring', '# open lap'), ('car/ring_cyclic', '# periodic lap'))]
     failed = 0
     for first, second in pairs:
         a, b = model_body(*first), model_body(*second)
@@ -98,7 +102,7 @@ def cmd_agree(args):
             print('\n'.join(difflib.unified_diff(a, b, first[0] + '.yaml', second[0] + '.yaml', lineterm='')))
             failed += 1
         else:
-            print('%s/%s.yaml and %s/%s.yaml agree but for their marked lines (%d lines compared)' % (first[2], first[0], second[2], second[0], len(a)))
+            print('%s.yaml and %s.yaml agree but for their marked lines (%d lines compared)' % (first[0], second[0], len(a)))
     print('%d passed, %d failed' % (len(pairs) - failed, failed))
     return 1 if failed else 0
 
@@ -176,7 +180,7 @@ def cmd_direct(args):
     out = os.path.join(args.work, 'direct', args.model)
     s = lap.solve(out)
     print('%s: converged, %d iterations, objective %.10f' % (args.model, s['total_iterations'], s['objective']['total']))
-    rc, text, wall = run([args.costate, 'verify', '--direct', out] + lap.data() + ['--quiet'])
+    rc, text, wall = lap.verify_direct(out, quiet=True)
     print(text.strip())
     print('verify --direct: exit %d, %.1f s' % (rc, wall))
     print('%d passed, %d failed' % (rc == 0, rc != 0))
@@ -230,7 +234,7 @@ def cmd_vehicle(args):
         if not r <= 1e-10:
             failures.append('%s lap residual %.1e above 1e-10' % (name, r))
         # The same midpoint NLP in Ipopt (costate verify --direct), polished from the solve's point.
-        rc, text, wall = run([args.costate, 'verify', '--direct', os.path.join(root, name)] + lap.data())
+        rc, text, wall = lap.verify_direct(os.path.join(root, name))
         print('  ' + '\n  '.join(line for line in text.strip().split('\n') if line.startswith(('ipopt:', 'objective:', 'passed', 'failed'))))
         if rc != 0:
             failures.append('%s lap: costate verify --direct failed (exit %d)' % (name, rc))
