@@ -50,6 +50,8 @@ solve options:
   -o, --output OUTDIR      where to write results (default: out/<model name>)
   --force                  overwrite an OUTDIR that already holds results
   --quiet                  do not print the iteration table
+  --trace                  newton: also log every trial step (damping, contraction; for a rejected one the
+                           unknown where the step is least linear, e.g. a barrier saturating at one node)
   --cache DIR              plugin cache directory (default: $COSTATE_CACHE_DIR or ~/.cache/costate)
 
 verify options (costate verify --shooting OUTDIR; reads OUTDIR/summary.json and solution.csv):

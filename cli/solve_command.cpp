@@ -71,6 +71,7 @@ struct SolveArgs {
   std::string output;
   bool force = false;
   bool quiet = false;
+  bool trace = false;
   std::string cache;
 };
 
@@ -168,6 +169,8 @@ SolveArgs ParseSolveArgs(const std::vector<std::string>& args) {
       a.force = true;
     } else if (arg == "--quiet") {
       a.quiet = true;
+    } else if (arg == "--trace") {
+      a.trace = true;
     } else if (arg == "--cache") {
       a.cache = value();
     } else if (!arg.empty() && arg[0] == '-') {
@@ -362,7 +365,7 @@ int Solve(const std::vector<std::string>& raw_args) {
   TeeBuffer tee(args.quiet ? nullptr : std::cout.rdbuf(), log_file.rdbuf());
   std::ostream log(&tee);
 
-  backend->SetLog(&log, 1);
+  backend->SetLog(&log, args.trace ? 2 : 1);
   SolveResult last;
   last.backend = backend->Name();
 
@@ -373,6 +376,7 @@ int Solve(const std::vector<std::string>& raw_args) {
     for (const auto& p : settings.continuation) {
       ContinuationPhase phase;
       phase.name = p.name;
+      phase.initial_step = p.step;
       for (const auto& b : p.blends) {
         ContinuationParameter cp;
         cp.name = b.constant;

@@ -89,9 +89,13 @@ ModelSettings ReadSettings(const std::string& model_path) {
   if (YAML::Node cont = root["continuation"]) {
     if (!cont.IsSequence()) r.Fail(cont, "'continuation' must be a list of phases {name:, blend: {CONSTANT: [start, end]}}");
     for (const auto& phase : cont) {
-      r.Keys(phase, {"name", "blend"}, "a continuation phase");
+      r.Keys(phase, {"name", "blend", "step"}, "a continuation phase");
       ContinuationPhaseSetting p;
       p.name = phase["name"] ? phase["name"].as<std::string>() : "phase " + std::to_string(s.continuation.size() + 1);
+      if (phase["step"]) {
+        p.step = r.Number(phase["step"], "step");
+        if (!(p.step > 0 && p.step <= 1)) r.Fail(phase["step"], "a phase's step (its first step in s) must be in (0, 1]");
+      }
       YAML::Node blend = phase["blend"];
       if (!blend || !blend.IsMap()) r.Fail(phase, "a continuation phase needs blend: {CONSTANT: [start, end], ...}");
       for (auto it = blend.begin(); it != blend.end(); ++it) {

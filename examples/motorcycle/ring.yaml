@@ -89,10 +89,14 @@ boundary:
 guess:
   states: {u: u0, Fx: cD*u0^2}
 mesh: {intervals: 1500}   # ring
+# The continuation of docs/method.md section 8: soft rate barriers (epsilon 0.1) while the lap leaves   # open lap
+# the centre line (with 1e-2 a costate crossing zero flips a rate between its bounds at one node and   # open lap
+# Newton creeps), then the barriers sharpened to 1e-3 in one step where it passes.   # open lap
 continuation:   # open lap
   - name: leave the centre line   # open lap
-    blend: {w_time: [0, 1], w_track: [1e-2, 1e-6], adherence_front_tolerance: [0.1, 0.1], adherence_rear_tolerance: [0.1, 0.1], road_tolerance: [0.1, 0.1], jdelta_epsilon: [1e-2, 1e-2], jF_epsilon: [1e-2, 1e-2]}   # open lap
+    blend: {w_time: [0, 1], w_track: [1e-2, 1e-6], adherence_front_tolerance: [0.1, 0.1], adherence_rear_tolerance: [0.1, 0.1], road_tolerance: [0.1, 0.1], jdelta_epsilon: [0.1, 0.1], jF_epsilon: [0.1, 0.1]}   # open lap
   - name: tighten the penalties   # open lap
     blend: {w_track: [1e-6, 0], adherence_front_tolerance: [0.1, 1e-2], adherence_rear_tolerance: [0.1, 1e-2], road_tolerance: [0.1, 0.01]}   # open lap
   - name: sharpen the rates   # open lap
-    blend: {jdelta_epsilon: [1e-2, 1e-3], jF_epsilon: [1e-2, 1e-3]}   # open lap
+    step: 1   # open lap
+    blend: {jdelta_epsilon: [0.1, 1e-3], jF_epsilon: [0.1, 1e-3]}   # open lap

@@ -254,6 +254,19 @@ TEST_CASE("solve: a diverging Newton is 'not converged' with a reason (exit 1) a
   CHECK(summary.find("IterationLimit") != std::string::npos);
 }
 
+TEST_CASE("solve --trace logs every trial step of the Newton iterations", "[cli]") {
+  fs::remove_all(Out("traced"));
+  Run r = Costate("solve " + Example("brachistochrone") + " --trace -o " + Out("traced") + " --quiet");
+  INFO(r.output);
+  REQUIRE(r.code == 0);
+  const std::string traced = Slurp(fs::path(Out("traced")) / "iterations.log");
+  CHECK(traced.find("      trial lambda 1.000e+00") != std::string::npos);
+  CHECK(traced.find("accepted") != std::string::npos);
+  fs::remove_all(Out("untraced"));
+  REQUIRE(Costate("solve " + Example("brachistochrone") + " -o " + Out("untraced") + " --quiet").code == 0);
+  CHECK(Slurp(fs::path(Out("untraced")) / "iterations.log").find("trial lambda") == std::string::npos);
+}
+
 TEST_CASE("solve: a model producing NaN reports the equation and the mesh point (exit 1)", "[cli]") {
   // sqrt(x - 2) is undefined on the whole guess x = 1: the first residual evaluation fails.
   std::string model = WriteModel("nan_model", R"(name: nan_model

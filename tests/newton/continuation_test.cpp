@@ -145,6 +145,34 @@ TEST_CASE("the step starts at 0.2, halves on failure and grows by 1.5 after quic
   CHECK(summary.total_iterations == phase.newton_iterations);
 }
 
+TEST_CASE("a phase's own first step replaces initial_step for that phase only", "[newton]") {
+  BasinTarget target;
+  target.max_jump = 0.6;
+  std::vector<double> z = {0.0};
+  ContinuationPhase first{"one step", {{"p", 0.0, 1.0}}};
+  first.initial_step = 1.0;  // p = 1 from p = 0 fails (jump 1 > 0.6), then s = 0.5 and 1
+  ContinuationPhase second{"default steps", {{"p", 1.0, 1.5}}};
+  ContinuationSummary summary = costate::RunContinuation(ContinuationOptions(), {first, second}, target.Callbacks(), &z);
+  INFO(summary.FullReport());
+  REQUIRE(summary.Completed());
+  CHECK(z[0] == 1.5);
+  const double expected_s[] = {0.0, 1.0, 0.5, 1.0, 0.2};
+  const bool expected_ok[] = {true, false, true, true, true};
+  REQUIRE(summary.steps.size() >= 5);
+  for (int k = 0; k < 5; ++k) {
+    CAPTURE(k);
+    CHECK(summary.steps[k].s == Approx(expected_s[k]).margin(1e-14));
+    CHECK(summary.steps[k].converged == expected_ok[k]);
+  }
+  CHECK(summary.steps[4].phase == 1);  // the second phase starts with ContinuationOptions::initial_step
+  CHECK(summary.steps[4].step == Approx(0.2));
+
+  first.initial_step = 1.5;
+  summary = costate::RunContinuation(ContinuationOptions(), {first}, target.Callbacks(), &z);
+  CHECK(summary.status == ContinuationStatus::kInvalidInput);
+  CHECK(summary.message == "phase 'one step': initial_step must be in [0, 1], got 1.5");
+}
+
 TEST_CASE("a step below the minimum stops with the phase and the s reached", "[newton]") {
   BasinTarget target;
   target.max_jump = 1.0;

@@ -1,6 +1,7 @@
 // [newton] The affine-invariant damped Newton (method.md section 6) on systems with known behaviour.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -192,6 +193,68 @@ TEST_CASE("a far start needs damping and still converges", "[newton]") {
   CHECK(summary.history.front().relaxed);
   CHECK(summary.history.front().contraction > 1.0);
   CHECK(summary.history.back().acceptance_factor == 1.0);
+}
+
+TEST_CASE("the larger-step retry never repeats a rejected step: it bisects in log lambda", "[newton]") {
+  // 40 linear unknowns and one with a steep exponential wall short of the full Newton step (root
+  // near 3.08, the step from 0 goes to 5): the non-linearity sits in one unknown, as a barrier at
+  // one mesh point does. The full step fails; 0.1 passes with a large mu' that proposes 1 again.
+  const int n = 41;
+  auto solve = [n](bool bracket, std::string* log_text) {
+    DenseSystem system(
+        n,
+        [n](const double* z, double* f) {
+          for (int i = 0; i + 1 < n; ++i) f[i] = z[i] - 1.0 - 0.01 * z[n - 1];
+          f[n - 1] = z[n - 1] - 5.0 + std::exp(20.0 * (z[n - 1] - 3.0));
+          return EvalStatus{};
+        },
+        [n](const double* z, double* j) {
+          std::fill(j, j + n * n, 0.0);
+          for (int i = 0; i + 1 < n; ++i) {
+            j[i * n + i] = 1.0;
+            j[i * n + n - 1] = -0.01;
+          }
+          j[(n - 1) * n + n - 1] = 1.0 + 20.0 * std::exp(20.0 * (z[n - 1] - 3.0));
+        });
+    system.thresholds_.assign(n, 1.0);
+    NewtonOptions options;
+    options.bracket_damping = bracket;
+    options.print_level = 2;
+    std::ostringstream log;
+    options.log = &log;
+    std::vector<double> z(n, 0.0);
+    NewtonSummary summary = costate::SolveNewton(options, system, &z);
+    *log_text = log.str();
+    CHECK(z[n - 1] - 5.0 + std::exp(20.0 * (z[n - 1] - 3.0)) == Approx(0.0).margin(1e-9));
+    return summary;
+  };
+  // True when some trial of an iteration is at least as long as a step rejected before it.
+  auto repeats_a_rejected_step = [](const std::string& log_text) {
+    std::istringstream lines(log_text);
+    std::string line;
+    double shortest_rejected = 2.0;
+    bool repeats = false;
+    while (std::getline(lines, line)) {
+      if (line.find("trial lambda") == std::string::npos) {
+        shortest_rejected = 2.0;  // an iteration row (or the header): a new iteration begins
+        continue;
+      }
+      const double lambda = std::stod(line.substr(line.find("lambda") + 6));
+      repeats = repeats || lambda >= shortest_rejected;
+      if (line.find("rejected") != std::string::npos) shortest_rejected = std::min(shortest_rejected, lambda);
+    }
+    return repeats;
+  };
+  std::string with_log, without_log;
+  NewtonSummary with = solve(true, &with_log);
+  NewtonSummary without = solve(false, &without_log);
+  INFO("with bracket_damping:\n" << with_log << "\nwithout:\n" << without_log);
+  REQUIRE(with.Converged());
+  REQUIRE(without.Converged());
+  CHECK(repeats_a_rejected_step(without_log));  // the scenario exercises the retry
+  CHECK_FALSE(repeats_a_rejected_step(with_log));
+  CHECK(with.iterations <= without.iterations);
+  CHECK(with.residual_evaluations < without.residual_evaluations);
 }
 
 TEST_CASE("a cautious first damping is raised by the larger-step retry", "[newton]") {

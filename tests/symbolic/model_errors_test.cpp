@@ -272,6 +272,8 @@ TEST_CASE("error: solve settings (mesh, continuation)", "[symbolic]") {
                        "10:12: error: mesh segments must have increasing 'to'");
   CHECK_SETTINGS_ERROR(kHead + kOde + kCost + "continuation:\n  - name: a\n    blend: {u: {from: 0, to: 1, geometric: true}}\n",
                        "9:16: error: a geometric blend needs positive values");
+  CHECK_SETTINGS_ERROR(kHead + kOde + kCost + "continuation:\n  - name: a\n    step: 0\n    blend: {u: [0, 1]}\n",
+                       "9:11: error: a phase's step (its first step in s) must be in (0, 1]");
 }
 
 // ---- messages that were missing or misleading (found by these tests, fixed in symbolic/) ----

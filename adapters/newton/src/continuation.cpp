@@ -166,6 +166,10 @@ ContinuationSummary RunContinuation(const ContinuationOptions& options, const st
   }
   if (!z) return finish(ContinuationStatus::kInvalidInput, "no start vector given");
   for (const ContinuationPhase& phase : phases) {
+    if (!(phase.initial_step >= 0.0 && phase.initial_step <= 1.0)) {
+      return finish(ContinuationStatus::kInvalidInput, "phase '" + phase.name + "': initial_step must be in [0, 1], got " +
+                                                           FormatDouble(phase.initial_step));
+    }
     for (const ContinuationParameter& p : phase.parameters) {
       const std::string where = "phase '" + phase.name + "', parameter '" + p.name + "'";
       if (p.name.empty()) return finish(ContinuationStatus::kInvalidInput, "phase '" + phase.name + "': a parameter has no name");
@@ -293,7 +297,8 @@ ContinuationSummary RunContinuation(const ContinuationOptions& options, const st
     }
 
     double s = 0.0;
-    double step = options.initial_step;
+    double step = phase.initial_step > 0.0 ? std::clamp(phase.initial_step, options.min_step, options.max_step)
+                                            : options.initial_step;
     while (s < 1.0) {
       if (summary.solves >= options.max_solves) {
         restore_parameters();

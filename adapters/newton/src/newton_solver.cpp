@@ -196,11 +196,11 @@ void PrintRow(std::ostream& out, const NewtonIterationRecord& r) {
 }
 
 void PrintTrial(std::ostream& out, double lambda, double theta, double bound, double mu_prime,
-                const char* verdict) {
+                const char* verdict, const std::string& where = "") {
   char line[160];
-  std::snprintf(line, sizeof line, "      trial lambda %9.3e  theta %10.3e  bound %10.3e  mu' %10.3e  %s\n",
+  std::snprintf(line, sizeof line, "      trial lambda %9.3e  theta %10.3e  bound %10.3e  mu' %10.3e  %s",
                 lambda, theta, bound, mu_prime, verdict);
-  out << line;
+  out << line << (where.empty() ? "" : "  (" + where + ")") << "\n";
 }
 
 }  // namespace
@@ -644,7 +644,8 @@ NewtonSummary NewtonSolver::Solve(NonlinearSystem& system, double* z_out) {
 
     // ---- Steps 3-5: trial points until one passes the monotonicity test.
     bool have_saved = false;   // an accepted trial is set aside while a larger step is retried
-    bool retried = false;
+    int retries = 0;
+    double rejected = kInf;    // the shortest step rejected in this iteration
     double theta = kNaN, mu_prime = kNaN, norm_dzbar = kNaN;
     double saved_lambda = 0.0, saved_theta = 0.0, saved_mu_prime = 0.0, saved_norm_dzbar = 0.0;
     int trials = 0;
@@ -680,6 +681,7 @@ NewtonSummary NewtonSolver::Solve(NonlinearSystem& system, double* z_out) {
       if (evaluation == Evaluation::kRecoverable) {
         // Outside the domain of the model (a NaN, a barrier crossed): a shorter step may be inside.
         ++summary.rejected_trials;
+        rejected = std::min(rejected, lambda);
         if (log && opt.print_level >= 2) PrintTrial(*log, lambda, kNaN, kNaN, kNaN, ("not evaluable: " + message).c_str());
         if (have_saved) {
           restore_saved();
@@ -708,9 +710,16 @@ NewtonSummary NewtonSolver::Solve(NonlinearSystem& system, double* z_out) {
       const double bound = acceptance * (opt.restricted ? 1.0 - 0.25 * lambda : 1.0 - 0.5 * lambda);
 
       if (theta <= bound) {
-        if (opt.retry_larger_step && !retried && lambda < 1.0 && mu_prime >= 4.0 * lambda) {
+        // The larger step min(1, mu'), but never one already rejected in this iteration: between
+        // the two, the geometric mean (a bisection in log lambda; up to max_retries times).
+        const double larger = opt.bracket_damping && rejected < kInf
+                                  ? std::min({1.0, mu_prime, std::sqrt(lambda * rejected)})
+                                  : std::min(1.0, mu_prime);
+        const int max_retries = opt.bracket_damping ? 3 : 1;
+        if (opt.retry_larger_step && retries < max_retries && lambda < 1.0 && mu_prime >= 4.0 * lambda &&
+            (!opt.bracket_damping || larger >= 2.0 * lambda)) {
           if (log && opt.print_level >= 2) PrintTrial(*log, lambda, theta, bound, mu_prime, "accepted, retry larger");
-          // Keep this trial and try the larger step min(1, mu') once.
+          // Keep this trial and try the larger step.
           z_saved.swap(z_trial);
           f_saved.swap(f_trial);
           dzbar_saved.swap(dzbar);
@@ -719,16 +728,31 @@ NewtonSummary NewtonSolver::Solve(NonlinearSystem& system, double* z_out) {
           saved_mu_prime = mu_prime;
           saved_norm_dzbar = norm_dzbar;
           have_saved = true;
-          retried = true;
+          ++retries;
           ++summary.larger_step_retries;
-          lambda = std::min(1.0, mu_prime);
+          lambda = larger;
           continue;
         }
         if (log && opt.print_level >= 2) PrintTrial(*log, lambda, theta, bound, mu_prime, "accepted");
         break;
       }
       ++summary.rejected_trials;
-      if (log && opt.print_level >= 2) PrintTrial(*log, lambda, theta, bound, mu_prime, "rejected");
+      rejected = std::min(rejected, lambda);
+      if (log && opt.print_level >= 2) {
+        // Where the trial is least linear: the largest scaled |dZbar - (1 - lambda) dZ| (mu's deviation).
+        int worst = 0;
+        double worst_deviation = -1.0;
+        for (int i = 0; i < n; ++i) {
+          const double d = std::fabs(dzbar[i] - (1.0 - lambda) * dz[i]) / weight[i];
+          if (d > worst_deviation) {
+            worst_deviation = d;
+            worst = i;
+          }
+        }
+        PrintTrial(*log, lambda, theta, bound, mu_prime, "rejected",
+                   "least linear at " + SafeUnknownName(system, worst) + ": scaled deviation " +
+                       FormatDouble(worst_deviation) + ", scaled correction " + FormatDouble(dz[worst] / weight[worst]));
+      }
       if (have_saved) {
         restore_saved();
         break;

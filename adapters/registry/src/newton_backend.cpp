@@ -23,6 +23,8 @@ NewtonBackend::NewtonBackend() {
   table_.AddInt("relaxed_step_limit", &o.relaxed_step_limit, "consecutive steps accepted only thanks to C > 1");
   table_.AddBool("restricted", &o.restricted, "restricted monotonicity test theta <= C (1 - lambda/4)");
   table_.AddBool("retry_larger_step", &o.retry_larger_step, "retry once with a larger predicted step");
+  table_.AddBool("bracket_damping", &o.bracket_damping,
+                 "the larger-step retry bisects (in log lambda) between the accepted and the rejected step, up to 3 times");
   table_.AddBool("apply_final_correction", &o.apply_final_correction, "add the last simplified correction");
   table_.AddDouble("min_reduction", &o.min_reduction,
                    "a rejected trial shortens the step by at most this factor (0: min(mu', lambda/2))");

@@ -107,6 +107,7 @@ struct ContinuationBlend {
 struct ContinuationPhaseSetting {
   std::string name;
   std::vector<ContinuationBlend> blends;
+  double step = 0.0;  // first step in s of this phase (0: the step control's initial_step)
 };
 struct DataSetting {
   std::string name;

@@ -51,6 +51,10 @@ struct ContinuationParameter {
 struct ContinuationPhase {
   std::string name;
   std::vector<ContinuationParameter> parameters;
+  // First step in s of this phase; 0 takes ContinuationOptions::initial_step. A phase whose
+  // difficulty does not grow with its step (a sharpening of barriers, each solve paying the same
+  // damped start) is cheapest in one step, falling back to halving when that fails.
+  double initial_step = 0.0;
 };
 
 struct ContinuationOptions {

@@ -105,6 +105,13 @@ struct NewtonOptions {
   // After an accepted trial with corrected damping mu' >= 4 lambda, retry once with the larger step
   // min(1, mu') (method.md section 6, step 5). If the retry is rejected the accepted trial is kept.
   bool retry_larger_step = true;
+  // The larger-step retry never goes back to a step rejected in the same iteration: it tries the
+  // geometric mean of the accepted and the shortest rejected step (a bisection in log lambda, up
+  // to three retries). Without it a non-linearity concentrated in a few unknowns (a barrier's
+  // saturation at one mesh point) makes every iteration try lambda = 1, fail, accept 0.1 with a
+  // large mu' and retry 1 again, so the iterate creeps by 10 % per iteration. (Capping the next
+  // iteration's predicted damping the same way was tried and ratchets the damping down.)
+  bool bracket_damping = true;
   // On convergence add the last simplified correction dZbar (x* = x + dZbar, as NLEQ-ERR does); it
   // costs one residual evaluation and gains the digits of one more simplified Newton step.
   bool apply_final_correction = true;
