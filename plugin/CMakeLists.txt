@@ -18,4 +18,10 @@ add_library(costate_plugin
 add_library(costate::plugin ALIAS costate_plugin)
 target_include_directories(costate_plugin PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(costate_plugin PUBLIC costate::abi ${CMAKE_DL_LIBS} PRIVATE Eigen3::Eigen)
+# The intervals of a residual or Jacobian are evaluated in parallel (Discretisation::ForEachInterval);
+# OMP_NUM_THREADS=1 makes it serial. Without OpenMP the loop is serial and nothing else changes.
+find_package(OpenMP COMPONENTS CXX)
+if(OpenMP_CXX_FOUND)
+  target_link_libraries(costate_plugin PRIVATE OpenMP::OpenMP_CXX)
+endif()
 target_compile_options(costate_plugin PRIVATE -Wall -Wextra)

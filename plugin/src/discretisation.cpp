@@ -9,6 +9,10 @@
 #include <stdexcept>
 #include <utility>
 
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
 #include "costate/did_you_mean.hpp"
 #include "costate/errors.hpp"
 
@@ -113,8 +117,17 @@ Discretisation::Discretisation(Problem problem, Mesh mesh, DataTables data, Disc
   threshold_y_.assign(ny_, options_.scaling_threshold);
   threshold_rho_.assign(r_, options_.scaling_threshold);
 
-  ws_ = std::make_unique<Workspace>();
-  Workspace& ws = *ws_;
+  momentum_form_ = problem_.Model().W.nnz > 0;
+  BuildPattern();
+  ws_ = MakeWorkspace();
+}
+
+Discretisation::~Discretisation() = default;
+
+// Sized for this problem; after BuildPattern (the block buffers need nnz_block_).
+std::unique_ptr<Discretisation::Workspace> Discretisation::MakeWorkspace() const {
+  auto owned = std::make_unique<Workspace>();
+  Workspace& ws = *owned;
   ws.ybar.resize(ny_);
   ws.delta.resize(ny_);
   ws.u.resize(m_);
@@ -136,7 +149,6 @@ Discretisation::Discretisation(Problem problem, Mesh mesh, DataTables data, Disc
   ws.G.resize(m_, m_);
   ws.B.resize(m_, ny_);
   ws.dudy.resize(m_, ny_);
-  momentum_form_ = problem_.Model().W.nnz > 0;
   if (momentum_form_) {
     ws.A0.resize(n_, n_);
     ws.A1.resize(n_, n_);
@@ -148,12 +160,55 @@ Discretisation::Discretisation(Problem problem, Mesh mesh, DataTables data, Disc
     ws.w_out.resize(problem_.Model().W.nnz);
     ws.sxx_out.resize(problem_.Model().S_xx.nnz);
   }
-  BuildPattern();
   ws.block_m.resize(nnz_block_);
   ws.block_d.resize(nnz_block_);
+  return owned;
 }
 
-Discretisation::~Discretisation() = default;
+EvalStatus Discretisation::ForEachInterval(const std::function<EvalStatus(int k, Workspace& ws)>& body) {
+  const int intervals = mesh_.Intervals();
+  int threads = 1;
+#ifdef _OPENMP
+  // Below a few hundred intervals per thread the fork costs more than it saves.
+  threads = std::max(1, std::min(omp_get_max_threads(), intervals / 256));
+#endif
+  if (threads == 1) {
+    for (int k = 0; k < intervals; ++k) {
+      EvalStatus st = body(k, *ws_);
+      if (!st.ok()) return st;
+    }
+    return {};
+  }
+  while (static_cast<int>(thread_ws_.size()) < threads - 1) thread_ws_.push_back(MakeWorkspace());
+  // Contiguous chunks in mesh order; each thread stops at its first failure, and the failure of
+  // the lowest interval wins (the serial loop's answer, whatever the thread count).
+  std::vector<EvalStatus> status(threads);
+  std::vector<int> failed_at(threads, intervals);
+#ifdef _OPENMP
+#pragma omp parallel for num_threads(threads) schedule(static, 1)
+#endif
+  for (int t = 0; t < threads; ++t) {
+    Workspace& ws = t == 0 ? *ws_ : *thread_ws_[t - 1];
+    const int first = static_cast<int>(static_cast<long>(intervals) * t / threads);
+    const int last = static_cast<int>(static_cast<long>(intervals) * (t + 1) / threads);
+    for (int k = first; k < last; ++k) {
+      EvalStatus st;
+      try {
+        st = body(k, ws);
+      } catch (const std::exception& e) {  // an exception must not leave an OpenMP region
+        st = Failure(COSTATE_NONFINITE, std::string("evaluation threw on interval ") + std::to_string(k) + ": " + e.what());
+      }
+      if (!st.ok()) {
+        status[t] = st;
+        failed_at[t] = k;
+        break;
+      }
+    }
+  }
+  for (int t = 0; t < threads; ++t)
+    if (failed_at[t] < intervals) return status[t];
+  return {};
+}
 
 // ---------------------------------------------------------------------------------------------
 // Setup.
@@ -809,12 +864,11 @@ EvalStatus Discretisation::MomentumJacobian(int k, double* values, Workspace& ws
 }
 
 EvalStatus Discretisation::Residual(const double* z, double* f) {
-  Workspace& ws = *ws_;
   const costate_model& model = problem_.Model();
   const BlockPattern& pm = problem_.Pattern(Block::kM);
   const std::vector<std::string>& eq = problem_.EquationNames();
   const int intervals = mesh_.Intervals();
-  for (int k = 0; k < intervals; ++k) {
+  EvalStatus intervals_status = ForEachInterval([&](int k, Workspace& ws) -> EvalStatus {
     EvalStatus st = PrepareInterval(k, z, ws);
     if (!st.ok()) return st;
     auto where = [&] { return " on interval " + std::to_string(k) + " (" + PointLabel(ws.zbar) + ")"; };
@@ -833,8 +887,9 @@ EvalStatus Discretisation::Residual(const double* z, double* f) {
     st = CheckOutput(
         0, psi, ny_, "residual", [&](int e) { return std::make_pair("equation '" + eq[e] + "'", std::string()); },
         where);
-    if (!st.ok()) return st;
-  }
+    return st;
+  });
+  if (!intervals_status.ok()) return intervals_status;
   const costate_boundary_point bp = BoundaryPoint(z, z + static_cast<size_t>(intervals) * ny_, z + ParamOffset());
   double* fb = f + static_cast<size_t>(intervals) * ny_;
   const int rc = model.eval_bc(&bp, fb);
@@ -845,7 +900,6 @@ EvalStatus Discretisation::Residual(const double* z, double* f) {
 }
 
 EvalStatus Discretisation::Jacobian(const double* z, double* values) {
-  Workspace& ws = *ws_;
   const costate_model& model = problem_.Model();
   const std::vector<std::string>& eq = problem_.EquationNames();
   const int intervals = mesh_.Intervals();
@@ -865,7 +919,7 @@ EvalStatus Discretisation::Jacobian(const double* z, double* values) {
     };
   };
 
-  for (int k = 0; k < intervals; ++k) {
+  EvalStatus intervals_status = ForEachInterval([&](int k, Workspace& ws) -> EvalStatus {
     EvalStatus st = PrepareInterval(k, z, ws);
     if (!st.ok()) return st;
     auto where = [&] { return " on interval " + std::to_string(k) + " (" + PointLabel(ws.zbar) + ")"; };
@@ -913,15 +967,13 @@ EvalStatus Discretisation::Jacobian(const double* z, double* values) {
                                               ": the controls are not locally unique functions of y");
       ws.dudy = -ws.lu.solve(ws.B);
       if (momentum_form_) {
-        if (!(st = MomentumJacobian(k, values, ws)).ok()) return st;
-        continue;
+        return MomentumJacobian(k, values, ws);
       }
       const double* dudy = ws.dudy.data();
       for (size_t q = 0; q < prod_pos_.size(); ++q) ws.block_d[prod_pos_[q]] += ws.dndu[prod_entry_[q]] * dudy[prod_dudy_[q]];
     }
     if (momentum_form_) {
-      if (!(st = MomentumJacobian(k, values, ws)).ok()) return st;
-      continue;
+      return MomentumJacobian(k, values, ws);
     }
     for (size_t e = 0; e < dmv_to_block_.size(); ++e) ws.block_d[dmv_to_block_[e]] += ws.dmv[e];
     for (size_t e = 0; e < dndy_to_block_.size(); ++e) ws.block_d[dndy_to_block_[e]] += ws.dndy[e];
@@ -939,8 +991,11 @@ EvalStatus Discretisation::Jacobian(const double* z, double* values) {
     if (bad >= 0)
       return Failure(COSTATE_NONFINITE, "non-finite value in equation '" + eq[block_row_[bad]] + "'" + where() +
                                             " (Jacobian, d/d " + YName(problem_, block_col_[bad]) + ")");
-  }
+    return {};
+  });
+  if (!intervals_status.ok()) return intervals_status;
 
+  Workspace& ws = *ws_;
   const costate_boundary_point bp = BoundaryPoint(z, z + static_cast<size_t>(intervals) * ny_, z + ParamOffset());
   struct BcBlock {
     Block block;

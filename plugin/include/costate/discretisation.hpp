@@ -23,6 +23,7 @@
 // thread, or a later per-thread workspace; the generated code itself is thread-safe).
 #pragma once
 
+#include <functional>
 #include <map>
 #include <memory>
 #include <string>
@@ -155,6 +156,10 @@ class Discretisation final : public NonlinearSystem {
   void CheckDataTables() const;
   EvalStatus SolveControls(int k, Workspace& ws);
   EvalStatus PrepareInterval(int k, const double* z, Workspace& ws);
+  std::unique_ptr<Workspace> MakeWorkspace() const;
+  // body(k, ws) for every interval k, split over the threads (each with its own workspace); the
+  // status of the first failing interval in mesh order, as the serial loop would return it.
+  EvalStatus ForEachInterval(const std::function<EvalStatus(int k, Workspace& ws)>& body);
   EvalStatus GuessAt(double z, const double* d, const double* dd, double* out, const std::string& where);
   EvalStatus ParamGuess(const double* y0, const double* yN, double* rho);
   costate_boundary_point BoundaryPoint(const double* y0, const double* yN, const double* rho) const;
@@ -185,7 +190,8 @@ class Discretisation final : public NonlinearSystem {
   EvalStatus MomentumMidpoint(int k, const double* y0, const double* y1, Workspace& ws);
   EvalStatus MomentumJacobian(int k, double* values, Workspace& ws);
 
-  std::unique_ptr<Workspace> ws_;
+  std::unique_ptr<Workspace> ws_;                       // the serial work (thread 0 of ForEachInterval)
+  std::vector<std::unique_ptr<Workspace>> thread_ws_;   // threads 1, 2, ...
 };
 
 }  // namespace costate
