@@ -88,7 +88,7 @@ boundary:
   final: {phi: 0, omega: 0}   # open lap
 guess:
   states: {u: u0, Fx: cD*u0^2}
-mesh: {intervals: 1500}   # ring
+mesh: {intervals: 3000}   # ring
 # The continuation of docs/method.md section 8: soft rate barriers (epsilon 0.1) while the lap leaves   # open lap
 # the centre line (with 1e-2 a costate crossing zero flips a rate between its bounds at one node and   # open lap
 # Newton creeps), then the barriers sharpened to 1e-3 in one step where it passes.   # open lap

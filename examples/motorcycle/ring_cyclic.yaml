@@ -84,7 +84,7 @@ boundary:
   cyclic: [n, alpha, u, v, Omega, phi, omega, delta, Fx]   # periodic lap
 guess:
   states: {u: u0, Fx: cD*u0^2}
-mesh: {intervals: 1500}   # ring
+mesh: {intervals: 3000}   # ring
 continuation:   # periodic lap
   # from the open lap's solution (--guess): the penalties loosened, then tightened again   # periodic lap
   - name: from the open lap   # periodic lap
