@@ -108,9 +108,10 @@ Discretisation::Discretisation(Problem problem, Mesh mesh, DataTables data, Disc
     throw InputError("the mesh spans [" + Num(mesh_.Begin()) + ", " + Num(mesh_.End()) + "] but model '" +
                      problem_.Name() + "' is posed on [" + Num(begin) + ", " + Num(end) + "]" +
                      (problem_.FreeFinal() ? " (free final value: the normalised domain)" : ""));
-  if (options_.control_max_iterations < 1 || !(options_.control_tolerance > 0.0) || !(options_.scaling_threshold > 0.0))
-    throw std::invalid_argument("DiscretisationOptions: control_max_iterations >= 1, control_tolerance > 0 and "
-                                "scaling_threshold > 0 are required");
+  if (options_.control_max_iterations < 1 || !(options_.control_tolerance > 0.0) || !(options_.scaling_threshold > 0.0) ||
+      options_.threads < 0)
+    throw std::invalid_argument("DiscretisationOptions: control_max_iterations >= 1, control_tolerance > 0, "
+                                "scaling_threshold > 0 and threads >= 0 are required");
   CheckDataTables();
   EvaluateData();
   warm_u_.assign(static_cast<size_t>(intervals) * m_, kNaN);
@@ -170,7 +171,7 @@ EvalStatus Discretisation::ForEachInterval(const std::function<EvalStatus(int k,
   int threads = 1;
 #ifdef _OPENMP
   // Below a few hundred intervals per thread the fork costs more than it saves.
-  threads = std::max(1, std::min(omp_get_max_threads(), intervals / 256));
+  threads = std::max(1, std::min(options_.threads > 0 ? options_.threads : omp_get_max_threads(), intervals / 256));
 #endif
   if (threads == 1) {
     for (int k = 0; k < intervals; ++k) {

@@ -285,6 +285,37 @@ TEST_CASE("failures name the equation and the mesh point", "[plugin][discretisat
   }
 }
 
+TEST_CASE("two threads evaluate exactly what one does, and report the same first failure", "[plugin][discretisation]") {
+  const Problem p = Problem::Load(COSTATE_FIXTURE_DADEBO_NEWTON);  // controls by Newton: warm starts per interval
+  costate::DiscretisationOptions serial, parallel;
+  serial.threads = 1;
+  parallel.threads = 2;
+  Discretisation one(p, Graded(1024), {}, serial), two(p, Graded(1024), {}, parallel);
+  const std::vector<double> z = Perturbed(AnalyticZ(one), 7, 0.1);
+  std::vector<double> f1(one.Size()), f2(two.Size());
+  REQUIRE(one.Residual(z.data(), f1.data()).ok());
+  REQUIRE(two.Residual(z.data(), f2.data()).ok());
+  CHECK(f1 == f2);
+  std::vector<double> j1(one.JacobianPattern().nnz()), j2(two.JacobianPattern().nnz());
+  REQUIRE(one.Jacobian(z.data(), j1.data()).ok());
+  REQUIRE(two.Jacobian(z.data(), j2.data()).ok());
+  CHECK(j1 == j2);
+  // NaNs on both halves of the mesh (intervals 299/300 and 799/800): the lower one is reported.
+  one.SetConstant("nan_threshold", 5.0);
+  two.SetConstant("nan_threshold", 5.0);
+  std::vector<double> bad = z;
+  bad[one.NodeOffset(800) + 1] = 20.0;
+  bad[one.NodeOffset(300) + 1] = 20.0;
+  const EvalStatus s1 = one.Residual(bad.data(), f1.data()), s2 = two.Residual(bad.data(), f2.data());
+  CHECK_THAT(s1.message, Catch::StartsWith("non-finite value in the control equation of 'u' on interval 299 "));
+  CHECK(s2.message == s1.message);
+  CHECK(two.Jacobian(bad.data(), j2.data()).message == s1.message);
+  costate::DiscretisationOptions negative;
+  negative.threads = -1;
+  CHECK_THROWS_WITH(Discretisation(p, Graded(8), {}, negative),
+                    Catch::Contains("threads >= 0 are required"));
+}
+
 TEST_CASE("data functions are required, checked and evaluated at the midpoints", "[plugin][discretisation]") {
   const Problem p = Problem::Load(COSTATE_FIXTURE_DADEBO_DATA);
   const Mesh mesh = Mesh::Uniform(8, 0.0, 1.0);

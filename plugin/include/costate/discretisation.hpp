@@ -44,6 +44,9 @@ struct DiscretisationOptions {
   double control_tolerance = 1e-12;
   // Default lower bound of the scaling weights (method.md section 6) for every unknown.
   double scaling_threshold = 1e-6;
+  // Threads of the interval loops (ForEachInterval); 0: OpenMP's default (OMP_NUM_THREADS or the
+  // cores). Either way at least 256 intervals per thread, and 1 without OpenMP.
+  int threads = 0;
 };
 
 // Objective of method.md section 1 on the mesh: midpoint quadrature of the integrand.
