@@ -59,6 +59,9 @@ verify options (costate verify --shooting OUTDIR; reads OUTDIR/summary.json and 
   --rtol R, --atol A       IDAS tolerances (default 1e-10, 1e-12)
   --threshold T            pass when the max scaled defect is below T (default 1e-4)
   --max-steps K            IDAS steps per window (default 50000)
+  --frozen-controls        integrate with the solution's controls held on each interval, not u(y) from
+                           g = 0 (the state and costate equations under the computed controls; for models
+                           whose eliminated controls make the Hamiltonian flow explode within a window)
   --model FILE             the model file, when summary.json's path does not resolve from here
   --data NAME=FILE         table of a data function, as for solve; --interpolation, --cache, --quiet too
   writes OUTDIR/verify_shooting.json; exit 0 passed, 1 defect above T or a window failed, 2 bad input

@@ -49,6 +49,7 @@ struct VerifyArgs {
   double atol = 1e-12;
   double threshold = 1e-4;
   long max_steps = 50000;
+  bool frozen_controls = false;
   std::vector<std::pair<std::string, std::string>> data;
   std::string interpolation = "linear";
   std::string cache;
@@ -84,6 +85,8 @@ VerifyArgs ParseVerifyArgs(const std::vector<std::string>& args) {
       const double k = ParseNumber(value(), "--max-steps");
       if (k < 1 || k != std::floor(k)) throw InputError("--max-steps needs a positive integer");
       a.max_steps = static_cast<long>(k);
+    } else if (arg == "--frozen-controls") {
+      a.frozen_controls = true;
     } else if (arg == "--model") {
       a.model = value();
     } else if (arg == "--data") {
@@ -101,7 +104,7 @@ VerifyArgs ParseVerifyArgs(const std::vector<std::string>& args) {
     } else if (!arg.empty() && arg[0] == '-') {
       throw InputError("unknown option '" + arg + "'" +
                        Suggestion(arg, {"--shooting", "--window", "--rtol", "--atol", "--threshold", "--max-steps",
-                                        "--model", "--data", "--interpolation", "--cache", "--quiet"}) +
+                                        "--frozen-controls", "--model", "--data", "--interpolation", "--cache", "--quiet"}) +
                        " (see costate --help)");
     } else {
       throw InputError("unexpected argument '" + arg + "': use costate verify --shooting OUTDIR");
@@ -195,6 +198,7 @@ int Verify(const std::vector<std::string>& raw_args) {
     options.atol = args.atol;
     options.threshold = args.threshold;
     options.max_steps = args.max_steps;
+    options.frozen_controls = args.frozen_controls;
     check = std::make_unique<ShootingVerification>(problem, constants, std::move(data), options);
   } catch (const symbolic::ModelError& e) {
     std::cerr << e.what() << "\n";
@@ -215,7 +219,7 @@ int Verify(const std::vector<std::string>& raw_args) {
   if (!args.quiet) {
     std::cout << "shooting verification of " << solution_path.string() << " (model " << build.model_name << ", "
               << solution.Intervals() << " intervals, window " << args.window << ", rtol " << args.rtol << ", atol "
-              << args.atol << ")\n";
+              << args.atol << (args.frozen_controls ? ", the solution's controls frozen on each interval" : "") << ")\n";
     for (const std::string& note : notes) std::cout << "note: " << note << "\n";
     std::cout << report.Table();
   } else {
@@ -231,7 +235,8 @@ int Verify(const std::vector<std::string>& raw_args) {
   j.Field("solution", solution_path.string());
   j.Field("intervals", solution.Intervals());
   j.BeginObject("options").Field("window", args.window).Field("rtol", args.rtol).Field("atol", args.atol)
-      .Field("threshold", args.threshold).Field("max_steps", static_cast<double>(args.max_steps)).EndObject();
+      .Field("threshold", args.threshold).Field("max_steps", static_cast<double>(args.max_steps))
+      .Field("frozen_controls", args.frozen_controls).EndObject();
   j.Field("integrated_all_windows", report.ok);
   j.Field("max_defect", report.max_defect);
   j.Field("rms_defect", report.rms_defect);

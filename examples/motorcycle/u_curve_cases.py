@@ -16,7 +16,9 @@ Writes OUTDIR/road (costate track export of embedded:u_curve), OUTDIR/case1, OUT
 solve results), OUTDIR/u_curve.json (the figures below) and OUTDIR/u_curve_*.png. With --check the
 exit code is 1 unless: both converged to a scaled residual <= 1e-10; case 2 is not slower; case 2
 starts nearer the right edge and leaning; case 1 counter-steers (steers right, then leans left) before
-the curve, case 2 less than half as much;
+the curve, case 2 less than half as much; the shooting defect of case 1 with its controls frozen on
+each interval (costate verify --shooting --frozen-controls) falls like h^2 on 1, 2 and 4 times the
+mesh at a fixed window length (ratios in (3.5, 4.6); case 1 is solved on those meshes too);
 in the middle of the arc the roll is within 0.05 rad of the steady lean atan(u Omega / g) (the speed
 still changes there, so the balance is not exact); summary.json's dT/dc for the mass, the grip and the
 power agree with central differences (relative step 1e-3, two solves each warm-started from case 1)
@@ -206,6 +208,28 @@ def main():
         print('dT/d%s: adjoint %.6e, central difference %.6e (relative gap %.1e); T(+) %.6f, T(-) %.6f' % (
             name, r['adjoint'], r['central_difference'], abs(r['adjoint'] - r['central_difference']) /
             abs(r['central_difference']), r['time_up'], r['time_down']))
+    # Shooting (costate verify --shooting) of case 1. With u(y) eliminated the Hamiltonian flow grows
+    # by orders of magnitude within a window (the rate barriers' cheap controls close a fast loop
+    # through the penalties' curvature); with the solution's controls frozen on each interval it
+    # integrates the state and costate equations under them, and the defect at a fixed window
+    # length (windows of 1, 2, 4 intervals on 1, 2, 4 times the mesh) must fall like h^2.
+    free = shooting_report(costate, case1, data, 4, frozen=False)
+    shooting = {'free_window_4': {k: free[k] for k in ('max_defect', 'failed_windows')}, 'frozen': []}
+    for factor in (1, 2, 4):
+        out = case1 if factor == 1 else os.path.join(args.outdir, 'case1_mesh_x%d' % factor)
+        if factor > 1:
+            run([costate, 'solve', MODEL] + data + ['--mesh', str(factor * args.mesh), '--force', '--quiet', '-o', out])
+        shooting['frozen'].append({'intervals': factor * args.mesh, 'window': factor,
+                                   'max_defect': shooting_report(costate, out, data, factor, frozen=True)['max_defect']})
+    frozen = shooting['frozen']
+    shooting['ratios'] = [frozen[i]['max_defect'] / frozen[i + 1]['max_defect'] for i in range(2)]
+    result['shooting'] = shooting
+    print('shooting of case 1, u(y) from g = 0, windows of 4 intervals: max scaled defect %.3g, %d of %d windows not integrated' % (
+        free['max_defect'], free['failed_windows'], len(free['windows'])))
+    print('shooting of case 1, controls frozen, windows of %.3f m: max scaled defect %s at %s intervals (ratios %s)' % (
+        (ARC_END + 50.0) / args.mesh, ', '.join('%.3g' % f['max_defect'] for f in frozen),
+        ', '.join(str(f['intervals']) for f in frozen), ', '.join('%.2f' % r for r in shooting['ratios'])))
+
     with open(os.path.join(args.outdir, 'u_curve.json'), 'w') as f:
         json.dump(result, f, indent=2)
 
@@ -225,6 +249,8 @@ def main():
         sens = result['sensitivity']
         checks += [(abs(r['adjoint'] - r['central_difference']) <= 1e-3 * abs(r['central_difference']),
                     'dT/d%s from summary.json within 1e-3 of central differences' % name) for name, r in sens.items()]
+        checks += [(3.5 < r < 4.6, 'the frozen-control shooting defect falls like h^2 (ratio %.2f in (3.5, 4.6))' % r)
+                   for r in result['shooting']['ratios']]
         checks += [(sens['mu']['time_up'] <= sens['mu']['time_down'], 'more grip is never slower'),
                    (sens['P']['time_up'] <= sens['P']['time_down'], 'more power is never slower'),
                    (sens['m']['time_up'] >= sens['m']['time_down'], 'more mass is never faster')]
@@ -234,6 +260,13 @@ def main():
         if bad:
             sys.exit(1)
         print('checks passed')
+
+
+def shooting_report(costate, out, data, window, frozen):
+    """costate verify --shooting of the solve in OUT: its verify_shooting.json."""
+    run([costate, 'verify', '--shooting', out, '--window', str(window), '--quiet'] + data +
+        (['--frozen-controls'] if frozen else []))
+    return json.load(open(os.path.join(out, 'verify_shooting.json')))
 
 
 def plot(outdir, road, sols):

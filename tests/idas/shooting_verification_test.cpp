@@ -130,6 +130,42 @@ TEST_CASE("state-dependent mass matrix (double pendulum, Lagrange's equations) w
   CHECK(ratio < 4.5);
 }
 
+TEST_CASE("frozen controls: the solution's own controls, the same h^2 under refinement", "[adapter][idas]") {
+  const costate::Problem problem = LoadExample("double_pendulum");
+  const Solved coarse = Solve(problem, 300), fine = Solve(problem, 600);
+  REQUIRE(coarse.converged);
+  REQUIRE(fine.converged);
+  auto verify_frozen = [&](const Solved& s, int window) {
+    costate::ShootingOptions options;
+    options.window = window;
+    options.frozen_controls = true;
+    costate::ShootingVerification check(problem, s.constants, {}, options);
+    return check.Run(s.solution);
+  };
+  const costate::ShootingReport rc = verify_frozen(coarse, 4), rf = verify_frozen(fine, 8);
+  Show("double_pendulum frozen N = 300", rc);
+  Show("double_pendulum frozen N = 600", rf);
+  INFO(rc.message << "\n" << rf.message);
+  REQUIRE(rc.ok);
+  REQUIRE(rf.ok);
+  CHECK(rf.max_defect < 1e-3);
+  const double ratio = rc.max_defect / rf.max_defect;
+  INFO("ratio " << ratio);
+  CHECK(ratio > 3.5);
+  CHECK(ratio < 4.5);
+  // The controls come from the solution, not from g = 0: 1 % more torque on every interval shows.
+  Solved tampered = fine;
+  for (double& u : tampered.solution.u_midpoints) u *= 1.01;
+  const costate::ShootingReport rt = verify_frozen(tampered, 8);
+  INFO(rt.message);
+  CHECK(rt.max_defect > 10 * rf.max_defect);
+  CHECK(Verify(problem, tampered, 8).max_defect == Approx(Verify(problem, fine, 8).max_defect));
+  // Without the controls there is nothing to freeze.
+  Solved without = fine;
+  without.solution.u_midpoints.clear();
+  CHECK_THROWS_WITH(verify_frozen(without, 8), Catch::Contains("frozen controls need the solution's midpoint values of control"));
+}
+
 TEST_CASE("at a fixed number of intervals per window the defect falls like h^3 (window length shrinks with h)",
           "[adapter][idas]") {
   const costate::Problem problem = LoadExample("dadebo");

@@ -31,7 +31,8 @@ set_tests_properties(laps_models_agree PROPERTIES LABELS laps)
 # converged to 1e-10, case 2 not slower, starting at the right edge and leaning, case 1
 # counter-steering before the curve and case 2 less than half as much,
 # the mid-arc lean at its steady value, dT/dc for mass, grip and power against central differences
-# (1e-3) and their orderings; plots and u_curve.json in work/u_curve.
+# (1e-3) and their orderings, the frozen-control shooting defect of case 1 falling like h^2 (500,
+# 1000, 2000 intervals); plots and u_curve.json in work/u_curve.
 add_test(NAME motorcycle_u_curve COMMAND ${COSTATE_LAPS_PYTHON} ${PROJECT_SOURCE_DIR}/examples/motorcycle/u_curve_cases.py
   ${laps_work}/u_curve --check ${laps_cli})
 set_tests_properties(motorcycle_u_curve PROPERTIES LABELS laps TIMEOUT 600)

@@ -166,6 +166,11 @@ void PointModel::SetControlWarmStart(const double* u) {
 
 void PointModel::SetControlHint(const double* u) { std::copy(u, u + m_, hint_.begin()); }
 
+void PointModel::SetFrozenControls(const double* u) {
+  frozen_given_ = u != nullptr;
+  if (u) frozen_.assign(u, u + m_);
+}
+
 void PointModel::Prepare(double z, const double* y) {
   for (int j = 0; j < nd_; ++j) tables_[j]->Evaluate(z, &d_[j], &dd_[j]);
   point_ = costate_point{};
@@ -180,6 +185,11 @@ void PointModel::Prepare(double z, const double* y) {
 
 EvalStatus PointModel::SolveControls(double z) {
   if (m_ == 0) return {};
+  if (frozen_given_) {
+    u_ = frozen_;
+    point_.u = u_.data();
+    return {};
+  }
   const std::string where = " at " + PointLabel(z);
   if (problem_.GetControlMode() == ControlMode::kClosedForm) {
     point_.u = nullptr;
@@ -357,7 +367,7 @@ EvalStatus PointModel::Jacobian(double z, const double* y, const double* yp, dou
   if (!(st = Check(rc, dndy_.data(), static_cast<int>(dndy_.size()), "eval_dn_dy", block_name(Block::kDnDy), where)).ok())
     return st;
   std::fill(values, values + pattern_.nnz(), 0.0);
-  if (m_ > 0) {
+  if (m_ > 0 && !frozen_given_) {
     rc = model.eval_dn_du(&point_, dndu_.data());
     if (!(st = Check(rc, dndu_.data(), static_cast<int>(dndu_.size()), "eval_dn_du", block_name(Block::kDnDu), where)).ok())
       return st;

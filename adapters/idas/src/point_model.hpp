@@ -48,6 +48,9 @@ class PointModel {
   // Warm start of the controls (m values; NaN entries ignored) and a fallback hint.
   void SetControlWarmStart(const double* u);
   void SetControlHint(const double* u);
+  // Controls given as data instead of solved from g(y, u) = 0: u (m values) is used at every point
+  // until changed, and du/dy = 0 (nullptr restores the elimination).
+  void SetFrozenControls(const double* u);
   const std::vector<double>& LastControls() const { return u_; }
 
   // r = M(y) y' + n(y, u(y, z), z). Failures name the equation and the point.
@@ -79,7 +82,8 @@ class PointModel {
   int n_ = 0, ny_ = 0, m_ = 0, nd_ = 0;
 
   std::vector<double> d_, dd_;
-  std::vector<double> u_, warm_, hint_, guess_, trial_, g_, g_trial_, du_, bounds_;
+  std::vector<double> u_, warm_, hint_, guess_, trial_, g_, g_trial_, du_, bounds_, frozen_;
+  bool frozen_given_ = false;
   std::vector<double> mv_, dmv_, dndy_, dndu_, dgdy_, dgdu_, out_;
   Eigen::MatrixXd G_, B_;
   Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> dudy_;

@@ -236,6 +236,20 @@ ShootingReport ShootingVerification::Run(const Solution& solution) {
                      "] but model '" + problem_.Name() + "' is posed on [" + Num(begin) + ", " + Num(end) + "]" +
                      (problem_.FreeFinal() ? " (free final value: the normalised domain)" : ""));
 
+  if (options_.frozen_controls) {
+    const int m = problem_.NumControls();
+    for (int i = 0; i < m; ++i) {
+      const std::string& name = problem_.ControlNames()[i];
+      const auto it = std::find(solution.control_names.begin(), solution.control_names.end(), name);
+      const int c = static_cast<int>(it - solution.control_names.begin());
+      bool given = it != solution.control_names.end() &&
+                   static_cast<int>(solution.u_midpoints.size()) == intervals * solution.NumControls();
+      for (int k = 0; given && k < intervals; ++k)
+        given = std::isfinite(solution.u_midpoints[static_cast<size_t>(k) * solution.NumControls() + c]);
+      if (!given) throw InputError("frozen controls need the solution's midpoint values of control '" + name + "' on every interval");
+    }
+  }
+
   ShootingReport report;
   report.options = options_;
   report.threshold = options_.threshold;
@@ -262,13 +276,24 @@ ShootingReport ShootingVerification::Run(const Solution& solution) {
     in.model.SetControlHint(hint.data());
     in.model.SetControlWarmStart(hint.data());
     w.failed_at = w.z_begin;
-    EvalStatus st;
-    try {
-      st = in.model.ConsistentDerivative(w.z_begin, y0.data(), yp0.data());
-    } catch (const std::exception& e) {
-      st.code = -1;
-      st.message = e.what();
-    }
+    // frozen_controls: interval k's midpoint controls (ControlHint at the midpoint is exactly them).
+    auto freeze = [&](int k) {
+      if (!options_.frozen_controls) return;
+      const std::vector<double> u = ControlHint(solution, problem_, 0.5 * (solution.nodes[k] + solution.nodes[k + 1]));
+      in.model.SetFrozenControls(u.data());
+    };
+    auto consistent_start = [&](double z, const std::vector<double>& y, std::vector<double>* yp) {
+      EvalStatus status;
+      try {
+        status = in.model.ConsistentDerivative(z, y.data(), yp->data());
+      } catch (const std::exception& e) {
+        status.code = -1;
+        status.message = e.what();
+      }
+      return status;
+    };
+    freeze(k0);
+    EvalStatus st = consistent_start(w.z_begin, y0, &yp0);
     if (!st.ok()) {
       w.flag = "EVALUATION";
       w.message = label + ": cannot start: " + st.message;
@@ -280,8 +305,34 @@ ShootingReport ShootingVerification::Run(const Solution& solution) {
       }
       double sq = 0.0;
       int values = 0;
+      long steps = 0, residual_evaluations = 0, jacobian_evaluations = 0;
+      auto collect_counters = [&]() {  // IDAReInit resets them
+        long v = 0;
+        if (IDAGetNumSteps(in.mem, &v) == IDA_SUCCESS) steps += v;
+        if (IDAGetNumResEvals(in.mem, &v) == IDA_SUCCESS) residual_evaluations += v;
+        if (IDAGetNumJacEvals(in.mem, &v) == IDA_SUCCESS) jacobian_evaluations += v;
+      };
       for (int j = w.first_node + 1; flag >= 0 && j <= w.last_node; ++j) {
         in.model.SetControlHint(ControlHint(solution, problem_, solution.nodes[j]).data());
+        if (options_.frozen_controls && j > w.first_node + 1) {
+          // The frozen controls jump at the node: restart IDAS there from the integrated y.
+          collect_counters();
+          freeze(j - 1);
+          const double* current = N_VGetArrayPointer(in.yy);
+          std::vector<double> y_node(current, current + ny), yp_node(ny);
+          const EvalStatus restart = consistent_start(solution.nodes[j - 1], y_node, &yp_node);
+          if (!restart.ok()) {
+            w.flag = "EVALUATION";
+            w.message = label + ": cannot restart at node " + std::to_string(j - 1) + ": " + restart.message;
+            flag = -1;
+            break;
+          }
+          if ((flag = in.Start(solution.nodes[j - 1], w.z_end, y_node, yp_node, options_)) < 0) {
+            w.flag = FlagName(flag);
+            w.message = label + ": IDAS restart failed with " + w.flag;
+            break;
+          }
+        }
         realtype tret = w.z_begin;
         flag = IDASolve(in.mem, solution.nodes[j], &tret, in.yy, in.yp, IDA_NORMAL);
         if (flag < 0) {
@@ -321,10 +372,10 @@ ShootingReport ShootingVerification::Run(const Solution& solution) {
         w.failed_at = solution.nodes[j];
         if (j == w.last_node) w.end_defect = node_max;
       }
-      long v = 0;
-      if (IDAGetNumSteps(in.mem, &v) == IDA_SUCCESS) w.steps = v;
-      if (IDAGetNumResEvals(in.mem, &v) == IDA_SUCCESS) w.residual_evaluations = v;
-      if (IDAGetNumJacEvals(in.mem, &v) == IDA_SUCCESS) w.jacobian_evaluations = v;
+      collect_counters();
+      w.steps = steps;
+      w.residual_evaluations = residual_evaluations;
+      w.jacobian_evaluations = jacobian_evaluations;
       if (flag >= 0) {
         w.ok = true;
         w.flag = "IDA_SUCCESS";

@@ -16,6 +16,8 @@
 // fixed number m of intervals like h^3. Short windows keep the unstable directions of the
 // Hamiltonian system (costates growing like exp(|eig| L)) from amplifying the defect.
 //
+// With frozen_controls the controls are the solution's midpoint values, held on their intervals.
+//
 // A free-final problem is integrated in the normalised variable, as the plugin states it (z in
 // [0, 1], z_f the last state). Rho does not enter the differential equations.
 //
@@ -51,6 +53,14 @@ struct ShootingOptions {
   long max_steps = 50000;    // IDAS internal steps per window
   int control_max_iterations = 50;    // Newton on g(y, u) = 0 (COSTATE_CONTROLS_NEWTON)
   double control_tolerance = 1e-12;   // |du_i| <= tol (1 + |u_i|)
+  // Integrate with the solution's controls, each interval's midpoint value held over the interval
+  // (IDAS restarted at every node), instead of eliminating u(y) from g = 0: the state and costate
+  // equations under the computed controls. The elimination couples the costates back into the
+  // dynamics through du/dy; where that loop is fast (a penalty's curvature times a cheap control,
+  // e.g. the rate barriers of a vehicle model) the Hamiltonian flow grows by orders of magnitude
+  // within one interval and free shooting cannot verify anything, while the frozen controls keep the
+  // flow's own time scales. The control equations are then not checked by shooting.
+  bool frozen_controls = false;
   // Throws InputError naming the first invalid option.
   void Validate() const;
 };
