@@ -56,9 +56,10 @@ void Show(const std::string& title, const costate::ShootingReport& r) {
   if (std::getenv("COSTATE_TEST_VERBOSE")) std::cout << "---- " << title << "\n" << r.Table();
 }
 
-costate::ShootingReport Verify(const costate::Problem& problem, const Solved& s, int window) {
+costate::ShootingReport Verify(const costate::Problem& problem, const Solved& s, int window, bool frozen = false) {
   costate::ShootingOptions options;
   options.window = window;
+  options.frozen_controls = frozen;
   costate::ShootingVerification check(problem, s.constants, {}, options);
   return check.Run(s.solution);
 }
@@ -110,8 +111,8 @@ TEST_CASE("shooting defect of the smooth examples: below 1e-6 on the fine mesh, 
   }
 }
 
-TEST_CASE("state-dependent mass matrix (double pendulum, Lagrange's equations) with a barrier-bounded torque: ratio 4",
-          "[adapter][idas]") {
+TEST_CASE("state-dependent mass matrix (double pendulum, Lagrange's equations) with a barrier-bounded torque: ratio 4, "
+          "also with the controls frozen", "[adapter][idas]") {
   // A(x) carries the pendulum's mass matrix, so T = W^T - W and d(M v)/dy are not zero here.
   const costate::Problem problem = LoadExample("double_pendulum");
   const Solved coarse = Solve(problem, 300), fine = Solve(problem, 600);
@@ -128,42 +129,30 @@ TEST_CASE("state-dependent mass matrix (double pendulum, Lagrange's equations) w
   INFO("ratio " << ratio);
   CHECK(ratio > 3.5);
   CHECK(ratio < 4.5);
-}
 
-TEST_CASE("frozen controls: the solution's own controls, the same h^2 under refinement", "[adapter][idas]") {
-  const costate::Problem problem = LoadExample("double_pendulum");
-  const Solved coarse = Solve(problem, 300), fine = Solve(problem, 600);
-  REQUIRE(coarse.converged);
-  REQUIRE(fine.converged);
-  auto verify_frozen = [&](const Solved& s, int window) {
-    costate::ShootingOptions options;
-    options.window = window;
-    options.frozen_controls = true;
-    costate::ShootingVerification check(problem, s.constants, {}, options);
-    return check.Run(s.solution);
-  };
-  const costate::ShootingReport rc = verify_frozen(coarse, 4), rf = verify_frozen(fine, 8);
-  Show("double_pendulum frozen N = 300", rc);
-  Show("double_pendulum frozen N = 600", rf);
-  INFO(rc.message << "\n" << rf.message);
-  REQUIRE(rc.ok);
-  REQUIRE(rf.ok);
-  CHECK(rf.max_defect < 1e-3);
-  const double ratio = rc.max_defect / rf.max_defect;
-  INFO("ratio " << ratio);
-  CHECK(ratio > 3.5);
-  CHECK(ratio < 4.5);
+  // Frozen controls (the solution's own, held on each interval): the same h^2 under refinement.
+  const costate::ShootingReport fc = Verify(problem, coarse, 4, true), ff = Verify(problem, fine, 8, true);
+  Show("double_pendulum frozen N = 300", fc);
+  Show("double_pendulum frozen N = 600", ff);
+  INFO(fc.message << "\n" << ff.message);
+  REQUIRE(fc.ok);
+  REQUIRE(ff.ok);
+  CHECK(ff.max_defect < 1e-3);
+  const double frozen_ratio = fc.max_defect / ff.max_defect;
+  INFO("frozen ratio " << frozen_ratio);
+  CHECK(frozen_ratio > 3.5);
+  CHECK(frozen_ratio < 4.5);
   // The controls come from the solution, not from g = 0: 1 % more torque on every interval shows.
   Solved tampered = fine;
   for (double& u : tampered.solution.u_midpoints) u *= 1.01;
-  const costate::ShootingReport rt = verify_frozen(tampered, 8);
+  const costate::ShootingReport rt = Verify(problem, tampered, 8, true);
   INFO(rt.message);
-  CHECK(rt.max_defect > 10 * rf.max_defect);
-  CHECK(Verify(problem, tampered, 8).max_defect == Approx(Verify(problem, fine, 8).max_defect));
+  CHECK(rt.max_defect > 10 * ff.max_defect);
+  CHECK(Verify(problem, tampered, 8).max_defect == Approx(rf.max_defect));
   // Without the controls there is nothing to freeze.
   Solved without = fine;
   without.solution.u_midpoints.clear();
-  CHECK_THROWS_WITH(verify_frozen(without, 8), Catch::Contains("frozen controls need the solution's midpoint values of control"));
+  CHECK_THROWS_WITH(Verify(problem, without, 8, true), Catch::Contains("frozen controls need the solution's midpoint values of control"));
 }
 
 TEST_CASE("at a fixed number of intervals per window the defect falls like h^3 (window length shrinks with h)",
