@@ -32,9 +32,10 @@ solve options:
   --guess FILE             start from an earlier solution.csv (any mesh)
   --start auto|guess|direct
                            where the solve starts: auto (default) from the model's guess and, when that
-                           solve fails, again from the direct transcription; guess: the model's guess
-                           only; direct: Ipopt's direct transcription on every 4th node (states,
-                           multipliers). The start used is in summary.json (start)
+                           solve fails, again from it with least-squares costates, other Newton
+                           globalisations, regularised controls, then from the direct transcription;
+                           guess: the model's guess only; direct: Ipopt's direct transcription on
+                           every 4th node (states, multipliers). The start used is in summary.json (start)
   --guess direct           the same as --start direct
   --solver NAME            the backend: newton (default), kinsol, ceres, ipopt (see costate solvers)
   --solver-option NAME=VALUE

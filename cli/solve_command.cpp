@@ -289,7 +289,7 @@ int Solve(const std::vector<std::string>& raw_args) {
   fs::path outdir;
   Discretisation::DataTables direct_data;
   std::vector<double> initial_constants;
-  std::string start_used = args.guess.empty() ? "guess" : "file";  // or "direct", "guess (regularised controls)"
+  std::string start_used = args.guess.empty() ? "guess" : "file";  // or "direct", "guess (least-squares costates)", ...
   std::vector<std::string> start_notes;
   try {
     settings = symbolic::ReadSettings(args.model);
@@ -456,10 +456,11 @@ int Solve(const std::vector<std::string>& raw_args) {
   };
   attempt(&z, phases);
   // --start auto (method.md section 3, "Starts"): when the solve from the model's guess fails, the
-  // model's guess again under the other globalisations of the Newton (Deuflhard's strict
-  // monotonicity test everywhere; a first damping of 0.01), then with the inner-Newton controls
-  // regularised (control_regularisation from 1 to 0 ahead of the model's continuation), then from
-  // the direct transcription on a coarse mesh; each at the first solve's constants.
+  // model's guess with least-squares costates, then both starts under the other globalisations of
+  // the Newton (Deuflhard's strict monotonicity test everywhere; a first damping of 0.01), then
+  // with the inner-Newton controls regularised (control_regularisation from 1 to 0 ahead of the
+  // model's continuation), then from the direct transcription on a coarse mesh; each at the first
+  // solve's constants.
   const bool fall_back = !converged && args.start == "auto" && args.guess.empty();
   const std::vector<double> z_first = fall_back ? z : std::vector<double>();
   int attempt_start = 0;  // iterations before the current attempt
@@ -471,35 +472,68 @@ int Solve(const std::vector<std::string>& raw_args) {
     disc->SetConstants(initial_constants);
   };
   std::string tried = "the solve from the model's guess";
-  if (fall_back && args.solver == "newton") {
+  // The model's two starts: its guess, and its guess with the costates replaced by the
+  // least-squares costates of the guessed states and controls (Discretisation::EstimateCostates).
+  // The later attempts try each start that got past its first iterate.
+  const bool first_started = iterations > 0;
+  bool estimated = false, estimated_started = false;
+  auto model_start = [&](bool with_estimate) {
+    std::vector<double> zs = disc->InitialGuess();
+    if (with_estimate) disc->EstimateCostates(&zs);
+    return zs;
+  };
+  auto label = [&](bool with_estimate, const std::string& what) {
+    const std::string estimate = with_estimate ? "least-squares costates" : "";
+    return "guess (" + estimate + (!estimate.empty() && !what.empty() ? ", " : "") + what + ")";
+  };
+  if (fall_back && disc->GetProblem().NumControls() > 0) {
+    std::vector<double> z_estimated = disc->InitialGuess();
+    const EvalStatus st = disc->EstimateCostates(&z_estimated);
+    if (st.ok()) {
+      record_failure(tried, "the model's guess again with least-squares costates");
+      tried = "the solve with least-squares costates";
+      estimated = true;
+      z = std::move(z_estimated);
+      attempt(&z, phases);
+      estimated_started = iterations > attempt_start;
+      if (converged) start_used = label(true, "");
+    } else {
+      log << "start: no least-squares costates: " << st.message << "\n";
+    }
+  }
+  if (!converged && fall_back && args.solver == "newton") {
     const std::vector<std::pair<std::string, std::string>> user = backend->OptionValues();
     auto restore = [&] {
       std::string why;
       for (const auto& [name, value] : user) backend->SetOption(name, value, &why);
     };
-    for (const auto& [option, value] : std::vector<std::pair<std::string, std::string>>{{"relaxed_acceptance", "1"}, {"initial_damping", "0.01"}}) {
-      // Another globalisation cannot help a solve that could not even start (controls undefined).
-      if (converged || iterations == attempt_start) break;
-      record_failure(tried, "the model's guess again with the Newton option " + option + " = " + value);
-      tried = "the solve with " + option + " = " + value;
-      std::string why;
-      if (!backend->SetOption(option, value, &why)) continue;
-      z = disc->InitialGuess();
-      attempt(&z, phases);
-      restore();
-      if (converged) start_used = "guess (" + option + " = " + value + ")";
-    }
+    for (const auto& [option, value] : std::vector<std::pair<std::string, std::string>>{{"relaxed_acceptance", "1"}, {"initial_damping", "0.01"}})
+      for (const bool with_estimate : {false, true}) {
+        // Another globalisation cannot help a solve that could not even start (controls undefined).
+        if (converged || !(with_estimate ? estimated_started : first_started)) continue;
+        const std::string what = option + " = " + value;
+        record_failure(tried, "the model's guess again" + std::string(with_estimate ? " with least-squares costates" : "") +
+                                  " and the Newton option " + what);
+        tried = "the solve with " + std::string(with_estimate ? "least-squares costates and " : "") + what;
+        std::string why;
+        if (!backend->SetOption(option, value, &why)) continue;
+        z = model_start(with_estimate);
+        attempt(&z, phases);
+        restore();
+        if (converged) start_used = label(with_estimate, what);
+      }
   }
   if (!converged && fall_back && disc->GetProblem().FindConstant(symbolic::kControlRegularisation) >= 0) {
-    record_failure(tried, "the model's guess again with the controls regularised");
-    tried = "the solve with the controls regularised";
-    z = disc->InitialGuess();
+    record_failure(tried, "the model's guess again" + std::string(estimated ? " with least-squares costates" : "") +
+                              " and the controls regularised");
+    tried = "the solve with " + std::string(estimated ? "least-squares costates and " : "") + "the controls regularised";
+    z = model_start(estimated);
     std::vector<ContinuationPhase> regularised = {
         {"regularised controls", {{symbolic::kControlRegularisation, 1.0, 1e-6, Blend::kGeometric}}},
         {"regularisation off", {{symbolic::kControlRegularisation, 1e-6, 0.0, Blend::kLinear}}, 1.0}};
     regularised.insert(regularised.end(), phases.begin(), phases.end());
     attempt(&z, regularised);
-    if (converged) start_used = "guess (regularised controls)";
+    if (converged) start_used = label(estimated, "regularised controls");
   }
   if (!converged && fall_back) {
     record_failure(tried, "starting again from the direct transcription");

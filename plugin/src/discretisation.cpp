@@ -1,6 +1,8 @@
 #include "costate/discretisation.hpp"
 
 #include <Eigen/Dense>
+#include <Eigen/Sparse>
+#include <Eigen/SparseQR>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -62,6 +64,12 @@ EvalStatus CheckOutput(int rc, const double* out, int count, const char* fn, con
   }
   return st;
 }
+
+// EstimateCostates: the weight of the costate rows and boundary conditions against the control
+// equations (large: those hold almost exactly, only the fit of g is traded), and of the Tikhonov term
+// that fixes what neither determines to the costates given.
+constexpr double kCostateRowWeight = 1e3;
+constexpr double kCostateTikhonov = 1e-9;
 
 EvalStatus Failure(int code, std::string message) {
   EvalStatus st;
@@ -614,41 +622,10 @@ EvalStatus Discretisation::SolveControls(int k, Workspace& ws) {
 
   // COSTATE_CONTROLS_NEWTON: a small dense damped Newton on g(ybar, u) = 0 (method.md section 3),
   // warm-started from this interval's last converged value, first from the model's guess.
-  if (FirstNonFinite(warm, m_) >= 0) {
-    EvalStatus st = GuessAt(ws.zbar, d_mid_.data() + static_cast<size_t>(k) * nd_,
-                            dd_mid_.data() + static_cast<size_t>(k) * nd_, ws.guess.data(), where());
-    if (!st.ok()) return st;
-    for (int i = 0; i < m_; ++i)
-      if (!std::isfinite(warm[i])) warm[i] = ws.guess[ny_ + i];
-  }
-  // Bounded controls (abi.h eval_u_bounds; NULL: unbounded). A barrier's P'(u) = r has its only
-  // root inside the bounds and tan has others outside (method.md section 5), so the iteration
-  // starts strictly inside and never steps out.
-  std::vector<double>& bounds = ws.u_bounds;
-  bounds.assign(2 * static_cast<size_t>(m_), HUGE_VAL);  // lower (m) then upper (m); none: infinite
-  std::fill(bounds.begin(), bounds.begin() + m_, -HUGE_VAL);
   bool bounded = false;
-  if (model.eval_u_bounds) {
-    p.u = warm;
-    const int brc = model.eval_u_bounds(&p, bounds.data());
-    if (brc < 0) return Failure(brc, "eval_u_bounds failed with code " + std::to_string(brc) + where() + " (unrecoverable)");
-    if (brc > 0) return Failure(brc, "eval_u_bounds reported a recoverable failure (code " + std::to_string(brc) + ")" + where());
-    for (int i = 0; i < m_; ++i) {
-      const double lo = bounds[i], hi = bounds[m_ + i];
-      if (!(lo < hi))  // also NaN
-        return Failure(COSTATE_NONFINITE, "empty bounds [" + Num(lo) + ", " + Num(hi) + "] of control '" +
-                                              problem_.ControlNames()[i] + "'" + where());
-      if (!std::isfinite(lo) && !std::isfinite(hi)) continue;
-      bounded = true;
-      // A start outside (or on) the bounds moves inside: the middle of a finite interval, else
-      // a little inside the one finite bound.
-      const double margin = std::isfinite(lo) && std::isfinite(hi) ? 1e-3 * (hi - lo) : 1e-3 * std::max(1.0, std::fabs(std::isfinite(lo) ? lo : hi));
-      if (!(warm[i] > lo && warm[i] < hi))
-        warm[i] = std::isfinite(lo) && std::isfinite(hi) ? 0.5 * (lo + hi) : (std::isfinite(lo) ? lo + margin : hi - margin);
-    }
-  }
-  std::copy(warm, warm + m_, ws.u.begin());
-  EvalStatus st = ControlNewton(k, ws, bounded);
+  EvalStatus st = ControlStart(k, ws, &bounded);
+  if (!st.ok()) return st;
+  st = ControlNewton(k, ws, bounded);
   if (!st.ok()) return st;
   // The eigenvalue itself only when it is recorded (CheckMinimumPrinciple) or the root is not a
   // strict minimum; otherwise a Cholesky factorisation decides (1: positive definite).
@@ -668,6 +645,51 @@ EvalStatus Discretisation::SolveControls(int k, Workspace& ws) {
   p.u = ws.u.data();
   std::copy(ws.u.begin(), ws.u.end(), warm);
   return RecordMinimum(k, ws, curvature, below);
+}
+
+// The start of the inner Newton into ws.u (and ws.u_bounds): the interval's warm start, the
+// model's guess where there is none yet, moved strictly inside the control bounds.
+EvalStatus Discretisation::ControlStart(int k, Workspace& ws, bool* bounded) {
+  const costate_model& model = problem_.Model();
+  costate_point& p = ws.point;
+  double* warm = warm_u_.data() + static_cast<size_t>(k) * m_;
+  auto where = [&] { return " on interval " + std::to_string(k) + " (" + PointLabel(ws.zbar) + ")"; };
+  if (FirstNonFinite(warm, m_) >= 0) {
+    EvalStatus st = GuessAt(ws.zbar, d_mid_.data() + static_cast<size_t>(k) * nd_,
+                            dd_mid_.data() + static_cast<size_t>(k) * nd_, ws.guess.data(), where());
+    if (!st.ok()) return st;
+    for (int i = 0; i < m_; ++i)
+      if (!std::isfinite(warm[i])) warm[i] = ws.guess[ny_ + i];
+  }
+  // Bounded controls (abi.h eval_u_bounds; NULL: unbounded). A barrier's P'(u) = r has its only
+  // root inside the bounds and tan has others outside (method.md section 5), so the iteration
+  // starts strictly inside and never steps out.
+  std::vector<double>& bounds = ws.u_bounds;
+  bounds.assign(2 * static_cast<size_t>(m_), HUGE_VAL);  // lower (m) then upper (m); none: infinite
+  std::fill(bounds.begin(), bounds.begin() + m_, -HUGE_VAL);
+  *bounded = false;
+  if (model.eval_u_bounds) {
+    p.u = warm;
+    const int brc = model.eval_u_bounds(&p, bounds.data());
+    if (brc < 0) return Failure(brc, "eval_u_bounds failed with code " + std::to_string(brc) + where() + " (unrecoverable)");
+    if (brc > 0) return Failure(brc, "eval_u_bounds reported a recoverable failure (code " + std::to_string(brc) + ")" + where());
+    for (int i = 0; i < m_; ++i) {
+      const double lo = bounds[i], hi = bounds[m_ + i];
+      if (!(lo < hi))  // also NaN
+        return Failure(COSTATE_NONFINITE, "empty bounds [" + Num(lo) + ", " + Num(hi) + "] of control '" +
+                                              problem_.ControlNames()[i] + "'" + where());
+      if (!std::isfinite(lo) && !std::isfinite(hi)) continue;
+      *bounded = true;
+      // A start outside (or on) the bounds moves inside: the middle of a finite interval, else
+      // a little inside the one finite bound.
+      const double margin = std::isfinite(lo) && std::isfinite(hi) ? 1e-3 * (hi - lo) : 1e-3 * std::max(1.0, std::fabs(std::isfinite(lo) ? lo : hi));
+      if (!(warm[i] > lo && warm[i] < hi))
+        warm[i] = std::isfinite(lo) && std::isfinite(hi) ? 0.5 * (lo + hi) : (std::isfinite(lo) ? lo + margin : hi - margin);
+    }
+  }
+  std::copy(warm, warm + m_, ws.u.begin());
+  p.u = ws.u.data();
+  return {};
 }
 
 // The damped Newton on g(ybar, u) = 0 from ws.u (inside the bounds); the root is left in ws.u.
@@ -910,6 +932,10 @@ EvalStatus Discretisation::PrepareInterval(int k, const double* z, Workspace& ws
     if (!st.ok()) return st;
   }
   if (m_ == 0) return {};
+  if (fixed_controls_) {  // EstimateCostates: the warm starts, inside the bounds
+    bool bounded = false;
+    return ControlStart(k, ws, &bounded);
+  }
   return SolveControls(k, ws);
 }
 
@@ -1132,22 +1158,26 @@ EvalStatus Discretisation::Jacobian(const double* z, double* values) {
       if (!(st = CheckOutput(rc, ws.dgdy.data(), static_cast<int>(ws.dgdy.size()), "eval_dg_dy",
                              g_namer(Block::kDgDy, "eval_dg_dy", false), where)).ok())
         return st;
-      rc = model.eval_dg_du(&p, ws.dgdu.data());
-      if (!(st = CheckOutput(rc, ws.dgdu.data(), static_cast<int>(ws.dgdu.size()), "eval_dg_du",
-                             g_namer(Block::kDgDu, "eval_dg_du", true), where)).ok())
-        return st;
-      // Implicit function theorem: du/dy = -(dg/du)^{-1} dg/dy.
-      const BlockPattern& pgu = problem_.Pattern(Block::kDgDu);
       const BlockPattern& pgy = problem_.Pattern(Block::kDgDy);
-      ws.G.setZero();
-      for (int e = 0; e < pgu.nnz(); ++e) ws.G(pgu.row[e], pgu.col[e]) = ws.dgdu[e];
       ws.B.setZero();
       for (int e = 0; e < pgy.nnz(); ++e) ws.B(pgy.row[e], pgy.col[e]) = ws.dgdy[e];
-      ws.lu.compute(ws.G);
-      if (!ws.lu.isInvertible())
-        return Failure(COSTATE_NONFINITE, "singular dg/du in the control equations" + where() +
-                                              ": the controls are not locally unique functions of y");
-      ws.dudy = -ws.lu.solve(ws.B);
+      if (fixed_controls_) {  // EstimateCostates: the controls are held
+        ws.dudy.setZero();
+      } else {
+        rc = model.eval_dg_du(&p, ws.dgdu.data());
+        if (!(st = CheckOutput(rc, ws.dgdu.data(), static_cast<int>(ws.dgdu.size()), "eval_dg_du",
+                               g_namer(Block::kDgDu, "eval_dg_du", true), where)).ok())
+          return st;
+        // Implicit function theorem: du/dy = -(dg/du)^{-1} dg/dy.
+        const BlockPattern& pgu = problem_.Pattern(Block::kDgDu);
+        ws.G.setZero();
+        for (int e = 0; e < pgu.nnz(); ++e) ws.G(pgu.row[e], pgu.col[e]) = ws.dgdu[e];
+        ws.lu.compute(ws.G);
+        if (!ws.lu.isInvertible())
+          return Failure(COSTATE_NONFINITE, "singular dg/du in the control equations" + where() +
+                                                ": the controls are not locally unique functions of y");
+        ws.dudy = -ws.lu.solve(ws.B);
+      }
       if (momentum_form_) {
         return MomentumJacobian(k, values, ws);
       }
@@ -1229,6 +1259,106 @@ EvalStatus Discretisation::InitialGuess(std::vector<double>* z) {
     std::copy(ws.guess.begin() + ny_, ws.guess.end(), warm_u_.begin() + static_cast<size_t>(k) * m_);
   }
   return ParamGuess(z->data(), z->data() + static_cast<size_t>(intervals) * ny_, z->data() + ParamOffset());
+}
+
+EvalStatus Discretisation::EstimateCostates(std::vector<double>* z) {
+  if (m_ == 0) return Failure(COSTATE_NONFINITE, "the model has no controls: there are no control equations to fit costates to");
+  if (static_cast<int>(z->size()) != size_)
+    throw std::invalid_argument("EstimateCostates: z has " + std::to_string(z->size()) + " entries, the system " + std::to_string(size_));
+  const costate_model& model = problem_.Model();
+  const int intervals = mesh_.Intervals();
+  const int cols = n_ * (intervals + 1);  // lambda_j at node k is column k n + j
+  struct Hold {
+    bool& flag;
+    ~Hold() { flag = false; }
+  } hold{fixed_controls_};
+  fixed_controls_ = true;
+  std::vector<double> f(size_), values(pattern_.nnz());
+  EvalStatus st = Residual(z->data(), f.data());
+  if (st.ok()) st = Jacobian(z->data(), values.data());
+  if (!st.ok()) return st;
+
+  // Rows: the costate rows of every interval (weighted by w sqrt(h_k): a quadrature of their
+  // integral), the boundary conditions (w), the control equations (sqrt(h_k)), mu I.
+  std::vector<int> ls_row(size_, -1);
+  std::vector<double> weight(size_, 0.0);
+  int rows = 0;
+  for (int k = 0; k < intervals; ++k)
+    for (int i = 0; i < n_; ++i) {
+      ls_row[k * ny_ + i] = rows++;
+      weight[k * ny_ + i] = kCostateRowWeight * std::sqrt(mesh_.Step(k));
+    }
+  for (int i = intervals * ny_; i < size_; ++i) {
+    ls_row[i] = rows++;
+    weight[i] = kCostateRowWeight;
+  }
+  const int g_rows = rows;
+  rows += intervals * m_;
+  std::vector<Eigen::Triplet<double>> entries;
+  Eigen::VectorXd rhs = Eigen::VectorXd::Zero(rows + cols);
+  for (int i = 0; i < size_; ++i)
+    if (ls_row[i] >= 0) rhs[ls_row[i]] = -weight[i] * f[i];
+  for (int c = 0; c < ParamOffset(); ++c) {
+    if (c % ny_ < n_) continue;  // a state
+    const int col = (c / ny_) * n_ + c % ny_ - n_;
+    for (int e = pattern_.col_ptr[c]; e < pattern_.col_ptr[c + 1]; ++e) {
+      const int r = pattern_.row_index[e];
+      if (ls_row[r] >= 0 && values[e] != 0.0) entries.emplace_back(ls_row[r], col, weight[r] * values[e]);
+    }
+  }
+  Workspace& ws = *ws_;
+  const BlockPattern& pgy = problem_.Pattern(Block::kDgDy);
+  Eigen::MatrixXd g_lambda(m_, n_), left(m_, n_), right(m_, n_);
+  for (int k = 0; k < intervals; ++k) {
+    auto where = [&] { return " on interval " + std::to_string(k) + " (" + PointLabel(ws.zbar) + ")"; };
+    if (!(st = PrepareInterval(k, z->data(), ws)).ok()) return st;
+    int rc = model.eval_g(&ws.point, ws.g.data());
+    st = CheckOutput(
+        rc, ws.g.data(), m_, "eval_g",
+        [&](int e) { return std::make_pair("the control equation of '" + problem_.ControlNames()[e] + "'", std::string("eval_g")); },
+        where);
+    if (!st.ok()) return st;
+    rc = model.eval_dg_dy(&ws.point, ws.dgdy.data());
+    st = CheckOutput(
+        rc, ws.dgdy.data(), pgy.nnz(), "eval_dg_dy",
+        [&](int e) { return std::make_pair("the control equation of '" + problem_.ControlNames()[pgy.row[e]] + "'", std::string("eval_dg_dy")); },
+        where);
+    if (!st.ok()) return st;
+    g_lambda.setZero();
+    for (int e = 0; e < pgy.nnz(); ++e)
+      if (pgy.col[e] >= n_) g_lambda(pgy.row[e], pgy.col[e] - n_) = ws.dgdy[e];
+    // The midpoint costate: (lambda_k + lambda_{k+1}) / 2, or in the momentum form
+    // A(xbar)^{-T} (A_k^T lambda_k + A_{k+1}^T lambda_{k+1}) / 2 (MomentumMidpoint).
+    if (momentum_form_) {
+      const Eigen::MatrixXd to_left = ws.lu_abar.transpose().solve(Eigen::MatrixXd(ws.A0.transpose()));
+      const Eigen::MatrixXd to_right = ws.lu_abar.transpose().solve(Eigen::MatrixXd(ws.A1.transpose()));
+      left = 0.5 * g_lambda * to_left;
+      right = 0.5 * g_lambda * to_right;
+    } else {
+      left = right = 0.5 * g_lambda;
+    }
+    const double w = std::sqrt(ws.h);
+    for (int i = 0; i < m_; ++i) {
+      const int row = g_rows + k * m_ + i;
+      rhs[row] = -w * ws.g[i];
+      for (int j = 0; j < n_; ++j) {
+        if (left(i, j) != 0.0) entries.emplace_back(row, k * n_ + j, w * left(i, j));
+        if (right(i, j) != 0.0) entries.emplace_back(row, (k + 1) * n_ + j, w * right(i, j));
+      }
+    }
+  }
+  for (int c = 0; c < cols; ++c) entries.emplace_back(rows + c, c, kCostateTikhonov);
+  Eigen::SparseMatrix<double> a(rows + cols, cols);
+  a.setFromTriplets(entries.begin(), entries.end());
+  a.makeCompressed();
+  Eigen::SparseQR<Eigen::SparseMatrix<double>, Eigen::COLAMDOrdering<int>> qr(a);
+  if (qr.info() != Eigen::Success) return Failure(COSTATE_NONFINITE, "the least-squares costates: the QR factorisation failed");
+  const Eigen::VectorXd step = qr.solve(rhs);
+  if (qr.info() != Eigen::Success || !step.allFinite())
+    return Failure(COSTATE_NONFINITE, "the least-squares costates are not finite");
+  for (int k = 0; k <= intervals; ++k)
+    for (int j = 0; j < n_; ++j) (*z)[static_cast<size_t>(k) * ny_ + n_ + j] += step[k * n_ + j];
+  return {};
 }
 
 std::vector<double> Discretisation::InitialGuess() {

@@ -275,7 +275,20 @@ TEST_CASE("double pendulum in minimal coordinates: the swing converges and holds
   CHECK(z[last + 0] == Approx(0.6).margin(1e-12));
   CHECK(z[last + 2] == Approx(0.9).margin(1e-12));
   for (double tau : u) CHECK(std::fabs(tau) < 30.0);
-  (void)n;
+
+  // A(x) depends on the angles: the least-squares costates (Discretisation::EstimateCostates) go
+  // through the momentum form, and at the solution's states and controls they are its costates.
+  std::vector<double> start = z;
+  for (int k = 0; k <= disc.NumIntervals(); ++k)
+    for (int j = 0; j < n; ++j) start[disc.NodeOffset(k) + n + j] = 0.0;
+  disc.SetControlWarmStart(u);
+  REQUIRE(disc.EstimateCostates(&start).ok());
+  double error = 0.0, size = 0.0;
+  for (size_t i = 0; i < z.size(); ++i) {
+    error = std::max(error, std::fabs(start[i] - z[i]));
+    size = std::max(size, std::fabs(z[i]));
+  }
+  CHECK(error < 1e-8 * size);
 }
 
 TEST_CASE("der() of definitions: a planar body written Newton-Euler style equals its hand expansion", "[multibody]") {

@@ -469,3 +469,34 @@ TEST_CASE("free final time: the mesh is normalised, the last state is t_f", "[pl
   REQUIRE(graded.Objective(z.data(), &j).ok());
   CHECK(j.total == Approx(2.0).epsilon(1e-12));
 }
+
+// EstimateCostates at a solution's states and controls: the costate rows, the boundary conditions
+// and g are then satisfied exactly by the solution's costates, so the least squares must return
+// them, whatever costates it starts from (only the Tikhonov term biases it, by far less than 1e-8).
+TEST_CASE("least-squares costates at a solution's states and controls are its costates", "[plugin][discretisation]") {
+  const char* fixture = GENERATE(COSTATE_FIXTURE_DADEBO, COSTATE_FIXTURE_DADEBO_NEWTON);
+  INFO(fixture);
+  const Problem p = Problem::Load(fixture);
+  Discretisation d(p, Graded(60));
+  d.SetConstant("mass", 1.3);
+  std::vector<double> z = d.InitialGuess();
+  REQUIRE(costate_test::NewtonSolve(d, &z) < 1e-10);
+  std::vector<double> u;
+  REQUIRE(d.Controls(z.data(), &u).ok());
+  std::vector<double> start = z;
+  const int n = p.NumStates();
+  for (int k = 0; k < d.GetMesh().NumNodes(); ++k)
+    for (int j = 0; j < n; ++j) start[d.NodeOffset(k) + n + j] = 0.0;
+  d.SetControlWarmStart(u);
+  REQUIRE(d.EstimateCostates(&start).ok());
+  double error = 0.0, size = 0.0;
+  for (int i = 0; i < d.Size(); ++i) {
+    error = std::max(error, std::fabs(start[i] - z[i]));
+    size = std::max(size, std::fabs(z[i]));
+  }
+  CHECK(error < 1e-8 * size);
+  int moved = 0;  // states changed
+  for (int k = 0; k < d.GetMesh().NumNodes(); ++k)
+    for (int j = 0; j < n; ++j) moved += start[d.NodeOffset(k) + j] != z[d.NodeOffset(k) + j];
+  CHECK(moved == 0);
+}

@@ -150,6 +150,17 @@ class Discretisation final : public NonlinearSystem {
   // the solution belongs to another model (state names differ), EvalError when a guess fails.
   std::vector<double> UnknownsFrom(const Solution& solution, std::vector<std::string>* notes = nullptr);
 
+  // Least-squares costates for a start whose states and controls are guessed but whose costates
+  // are not (method.md section 3, "Starts"): with the states of *z and the controls at the warm
+  // starts held fixed, the costate rows, the boundary conditions and the control equations g are
+  // linear in the node costates; they are replaced by the minimiser of
+  //   sum_k h_k (w^2 |costate rows_k|^2 + |g_k|^2) + w^2 |bc|^2 + mu^2 |lambda - lambda_z|^2
+  // (w = kCostateRowWeight, mu small): the costate equations and transversality conditions almost
+  // exactly, the guessed controls as nearly stationary as those allow. Zero costates make g
+  // degenerate (dg/du = 0 when H depends on u only through lambda); these do not. Fails without
+  // changing *z when the model has no controls or an evaluation fails.
+  EvalStatus EstimateCostates(std::vector<double>* z);
+
   // Controls at the midpoints (N x m, interval-major).
   EvalStatus Controls(const double* z, std::vector<double>* u);
   // Costates at the midpoints (N x n): (lambda_k + lambda_{k+1}) / 2 when A is constant, the
@@ -184,6 +195,7 @@ class Discretisation final : public NonlinearSystem {
   void EvaluateData();
   void CheckDataTables() const;
   EvalStatus SolveControls(int k, Workspace& ws);
+  EvalStatus ControlStart(int k, Workspace& ws, bool* bounded);
   EvalStatus ControlNewton(int k, Workspace& ws, bool bounded);
   EvalStatus MinimisingBranch(int k, Workspace& ws, bool bounded, double* curvature, bool* below);
   EvalStatus RecordMinimum(int k, Workspace& ws, double curvature, bool below);
@@ -215,6 +227,7 @@ class Discretisation final : public NonlinearSystem {
   std::vector<char> sample_below_;
   bool has_periodic_ = false;
   bool record_curvature_ = false;  // CheckMinimumPrinciple: every interval records its eigenvalue
+  bool fixed_controls_ = false;    // EstimateCostates: the controls stay at the warm starts, du/dy = 0
   std::vector<double> threshold_y_, threshold_rho_;
 
   // Jacobian structure (built once): the local 2n x 2n block pattern P shared by both blocks of
