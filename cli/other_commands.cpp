@@ -52,6 +52,7 @@ int Build(const std::vector<std::string>& args) {
   }
   try {
     symbolic::BuildResult r = symbolic::BuildPlugin(model, options);
+    if (!r.cache_note.empty()) std::cerr << "costate build: " << r.cache_note << "\n";
     std::cout << r.plugin_path << "\n";
     if (!r.from_cache)
       std::cerr << "generated in " << r.generate_seconds << " s, compiled in " << r.compile_seconds << " s\n";

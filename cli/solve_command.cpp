@@ -306,6 +306,7 @@ int Solve(const std::vector<std::string>& raw_args) {
     symbolic::BuildOptions build_options;
     build_options.cache_dir = args.cache;
     build = symbolic::BuildPlugin(args.model, build_options);
+    if (!build.cache_note.empty()) std::cerr << "costate solve: " << build.cache_note << "\n";
     if (!args.quiet)
       std::cout << "model " << build.model_name << " (hash " << build.hash << "): "
                 << (build.from_cache ? "plugin from cache" : "generated and compiled") << "\n";

@@ -148,6 +148,7 @@ int Verify(const std::vector<std::string>& raw_args) {
     symbolic::BuildOptions build_options;
     build_options.cache_dir = args.cache;
     build = symbolic::BuildPlugin(model_file, build_options);
+    if (!build.cache_note.empty()) notes.push_back(build.cache_note);
     Problem problem = Problem::Load(build.plugin_path, build.hash);
     if (!summary_hash.empty() && summary_hash != build.hash)
       notes.push_back("the model hash " + build.hash + " differs from the solve's " + summary_hash +

@@ -4,7 +4,11 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <chrono>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -48,6 +52,31 @@ std::string Tail(const std::string& path, size_t max_chars) {
   return text.size() > max_chars ? "...\n" + text.substr(text.size() - max_chars) : text;
 }
 
+// FNV-1a (64 bit) of a file's bytes and its size: the stamp records both, so that a cached library
+// truncated on disk (a full disk, a killed copy) or replaced by another file is rebuilt instead of
+// loaded (dlopen of a truncated ELF file dies of SIGBUS).
+bool Fingerprint(const fs::path& file, std::uintmax_t* size, std::string* checksum) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) return false;
+  std::uint64_t h = 14695981039346656037ull;
+  std::uintmax_t count = 0;
+  char buffer[1 << 16];
+  while (in.read(buffer, sizeof buffer) || in.gcount() > 0) {
+    const std::streamsize got = in.gcount();
+    for (std::streamsize i = 0; i < got; ++i) {
+      h ^= static_cast<unsigned char>(buffer[i]);
+      h *= 1099511628211ull;
+    }
+    count += static_cast<std::uintmax_t>(got);
+    if (!in) break;
+  }
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
+  *size = count;
+  *checksum = hex;
+  return true;
+}
+
 }  // namespace
 
 GeneratedSources Generate(const std::string& model_path, const std::string& out_dir, const GenerateOptions& options) {
@@ -73,17 +102,30 @@ BuildResult BuildPlugin(const std::string& model_path, const BuildOptions& optio
   const fs::path stamp = dir / "plugin";  // names the current library file and the model
   if (!options.force && fs::exists(stamp)) {
     std::ifstream in(stamp);
-    std::string file, name;
+    std::string file, name, size_line, checksum;
     if (std::getline(in, file) && std::getline(in, name) && fs::exists(dir / file)) {
-      result.plugin_path = (dir / file).string();
-      result.model_name = name;
-      result.from_cache = true;
-      return result;
+      std::uintmax_t size = 0;
+      std::string actual;
+      if (std::getline(in, size_line) && std::getline(in, checksum) && Fingerprint(dir / file, &size, &actual) &&
+          size_line == std::to_string(size) && checksum == actual) {
+        result.plugin_path = (dir / file).string();
+        result.model_name = name;
+        result.from_cache = true;
+        return result;
+      }
+      result.cache_note = "the cached plugin " + (dir / file).string() + " is damaged or foreign (" +
+                          (size_line.empty() ? std::string("no checksum in its stamp") :
+                           "size " + std::to_string(size) + " and checksum " + actual + " instead of " + size_line + " and " + checksum) +
+                          "): rebuilt";
     }
   }
   std::error_code ec;
   fs::create_directories(dir, ec);
-  if (ec) throw BuildError("cannot create the plugin cache " + dir.string() + ": " + ec.message());
+  if (ec) throw BuildError("cannot create the plugin cache " + dir.string() + ": " + ec.message() +
+                           " (choose another with COSTATE_CACHE_DIR)");
+  if (::access(dir.c_str(), W_OK) != 0)
+    throw BuildError("the plugin cache " + dir.string() + " is not writable: " + std::strerror(errno) +
+                     " (choose another with COSTATE_CACHE_DIR)");
 
   // A fresh source directory and a unique library name per build: dlopen of a path that is already
   // open would return the old library (architecture.md, pitfalls).
@@ -113,10 +155,17 @@ BuildResult BuildPlugin(const std::string& model_path, const BuildOptions& optio
   fs::rename(src / library, dir / library, ec);
   if (ec) throw BuildError("cannot move the plugin into the cache: " + ec.message());
   {
+    // Two runs compiling the same new model at once each write their own library (unique names)
+    // and stamp file; the renames are atomic, so a reader sees one complete stamp or the other.
+    std::uintmax_t size = 0;
+    std::string checksum;
+    if (!Fingerprint(dir / library, &size, &checksum))
+      throw BuildError("cannot read the plugin just built: " + (dir / library).string());
     const fs::path tmp = dir / ("plugin.tmp-" + unique);
     std::ofstream out(tmp);
-    out << library << "\n" << sources.model_name << "\n";
+    out << library << "\n" << sources.model_name << "\n" << size << "\n" << checksum << "\n";
     out.close();
+    if (!out) throw BuildError("cannot write the plugin stamp " + tmp.string() + " (disk full?)");
     fs::rename(tmp, stamp, ec);  // atomic: a concurrent reader sees the old or the new stamp
     if (ec) throw BuildError("cannot write the plugin stamp: " + ec.message());
   }

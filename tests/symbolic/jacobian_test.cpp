@@ -13,6 +13,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <functional>
 #include <map>
 #include <random>
@@ -769,4 +770,40 @@ TEST_CASE("plugin cache: a second build is from the cache, a changed model is re
   // A model error is reported before anything is compiled.
   work.Write("dadebo_copy.yaml", "name: broken\n");
   CHECK_THROWS_AS(BuildPlugin(model, options), ModelError);
+}
+
+TEST_CASE("plugin cache: a truncated or foreign cached library is rebuilt, not loaded", "[symbolic][slow]") {
+  TempDir work, cache;
+  const std::string model = work.Write("dadebo_copy.yaml", ReadFile(ExamplePath("dadebo.yaml")));
+  const BuildOptions options = TestBuildOptions(cache.path());
+  const BuildResult first = BuildPlugin(model, options);
+  REQUIRE_FALSE(first.from_cache);
+  CHECK(first.cache_note.empty());
+  // Truncated on disk (a full disk, a killed copy): dlopen of it would die of SIGBUS.
+  const auto size = fs::file_size(first.plugin_path);
+  fs::resize_file(first.plugin_path, size / 2);
+  const BuildResult second = BuildPlugin(model, options);
+  CHECK_FALSE(second.from_cache);
+  CHECK(second.plugin_path != first.plugin_path);
+  CHECK_THAT(second.cache_note, Catch::Contains("is damaged or foreign") && Catch::Contains("rebuilt") &&
+                                    Catch::Contains("size " + std::to_string(size / 2)));
+  {
+    LoadedPlugin plugin(second.plugin_path);
+    CHECK(std::string(plugin.model().hash) == second.hash);
+  }
+  // Replaced by another file of the same size: the checksum differs.
+  const std::string bytes(fs::file_size(second.plugin_path), 'x');
+  std::ofstream(second.plugin_path, std::ios::binary) << bytes;
+  const BuildResult third = BuildPlugin(model, options);
+  CHECK_FALSE(third.from_cache);
+  CHECK_THAT(third.cache_note, Catch::Contains("checksum"));
+  const BuildResult fourth = BuildPlugin(model, options);
+  CHECK(fourth.from_cache);
+  CHECK(fourth.plugin_path == third.plugin_path);
+  CHECK(fourth.cache_note.empty());
+  // A cache that cannot be created is named.
+  BuildOptions blocked = options;
+  blocked.cache_dir = work.Write("not_a_directory", "") + "/cache";
+  CHECK_THROWS_WITH(BuildPlugin(model, blocked), Catch::Contains("cannot create the plugin cache") &&
+                                                     Catch::Contains("COSTATE_CACHE_DIR"));
 }

@@ -82,6 +82,9 @@ struct BuildResult {
   std::string hash;
   std::string model_name;
   bool from_cache = false;
+  // Why a cached plugin was not used (damaged or foreign: its size or checksum differs from the
+  // stamp's) and was rebuilt; empty otherwise.
+  std::string cache_note;
   double generate_seconds = 0;  // derive + emit
   double compile_seconds = 0;
 };
