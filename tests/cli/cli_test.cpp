@@ -130,8 +130,8 @@ mesh: {intervals: 100}
   CHECK(summary.find("the solve from the model's guess failed (NonFiniteResidual after 0 iterations") != std::string::npos);
   CHECK(summary.find("\"satisfied\": true") != std::string::npos);
   CHECK(summary.find("\"control\": \"theta\"") != std::string::npos);
-  // The start that worked is named, and it is not the plain guess.
-  CHECK(summary.find("\"used\": \"guess\"") == std::string::npos);
+  // The start that worked is named: the costates fitted to the guess by least squares.
+  CHECK(summary.find("\"used\": \"guess (least-squares costates)\"") != std::string::npos);
   const std::string log = Slurp(fs::path(Out("thrust_auto")) / "iterations.log");
   CHECK(log.find("start: the solve from the model's guess failed") != std::string::npos);
 
@@ -140,6 +140,25 @@ mesh: {intervals: 100}
     CHECK(both.code == 2);
     CHECK(both.output.find("--start and --guess FILE exclude each other") != std::string::npos);
   }
+}
+
+TEST_CASE("solve: a cached plugin truncated on disk is rebuilt, not loaded (exit 0)", "[cli]") {
+  // Its own model (a comment makes the hash unique), so that no other test shares the cached file.
+  const std::string model = WriteModel("truncated_cache", Slurp(Example("lqr_scalar")) + "# cli test: truncated cache\n");
+  Run build = Costate("build " + model);
+  REQUIRE(build.code == 0);
+  std::string plugin;  // the line of `costate build` naming the library
+  std::istringstream lines(build.output);
+  for (std::string line; std::getline(lines, line);)
+    if (line.size() > 3 && line.compare(line.size() - 3, 3, ".so") == 0) plugin = line;
+  REQUIRE(fs::exists(plugin));
+  fs::resize_file(plugin, fs::file_size(plugin) / 3);
+  fs::remove_all(Out("truncated_cache"));
+  Run solve = Costate("solve " + model + " -o " + Out("truncated_cache") + " --quiet");
+  INFO(solve.output);
+  CHECK(solve.code == 0);
+  CHECK(solve.output.find("costate solve: the cached plugin " + plugin + " is damaged or foreign") != std::string::npos);
+  CHECK(solve.output.find("rebuilt") != std::string::npos);
 }
 
 TEST_CASE("solve --guess takes the boundary parameters from the summary.json beside the CSV", "[cli]") {
