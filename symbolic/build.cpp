@@ -7,7 +7,6 @@
 #include <cerrno>
 #include <chrono>
 #include <cstdint>
-#include <cstdio>
 #include <cstring>
 #include <cstdlib>
 #include <filesystem>
@@ -52,28 +51,16 @@ std::string Tail(const std::string& path, size_t max_chars) {
   return text.size() > max_chars ? "...\n" + text.substr(text.size() - max_chars) : text;
 }
 
-// FNV-1a (64 bit) of a file's bytes and its size: the stamp records both, so that a cached library
+// The size and checksum (HashHex) of a file: the stamp records both, so that a cached library
 // truncated on disk (a full disk, a killed copy) or replaced by another file is rebuilt instead of
 // loaded (dlopen of a truncated ELF file dies of SIGBUS).
 bool Fingerprint(const fs::path& file, std::uintmax_t* size, std::string* checksum) {
   std::ifstream in(file, std::ios::binary);
   if (!in) return false;
-  std::uint64_t h = 14695981039346656037ull;
-  std::uintmax_t count = 0;
-  char buffer[1 << 16];
-  while (in.read(buffer, sizeof buffer) || in.gcount() > 0) {
-    const std::streamsize got = in.gcount();
-    for (std::streamsize i = 0; i < got; ++i) {
-      h ^= static_cast<unsigned char>(buffer[i]);
-      h *= 1099511628211ull;
-    }
-    count += static_cast<std::uintmax_t>(got);
-    if (!in) break;
-  }
-  char hex[17];
-  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
-  *size = count;
-  *checksum = hex;
+  std::ostringstream bytes;
+  bytes << in.rdbuf();
+  *size = bytes.str().size();
+  *checksum = HashHex(bytes.str());
   return true;
 }
 

@@ -77,10 +77,10 @@ class Reader {
   }
 
   YAML::Node Load() {
-    std::ifstream in(file_);
-    if (!in) throw ModelError(file_, 0, 0, "cannot open the model file");
+    const std::string text = ReadFileOrThrow(file_);
+    CheckModelText(file_, text);
     try {
-      root_ = YAML::Load(in);
+      root_ = YAML::Load(text);
     } catch (const YAML::ParserException& e) {
       throw ModelError(file_, e.mark.line + 1, e.mark.column + 1, "YAML syntax error: " + e.msg);
     }

@@ -56,13 +56,16 @@ ModelSettings ReadSettings(const std::string& model_path) {
   SettingsReader r{model_path};
   YAML::Node root;
   {
-    std::ifstream in(model_path);
-    if (!in) throw ModelError(model_path, 0, 0, "cannot open the model file");
+    const std::string text = ReadFileOrThrow(model_path);
+    CheckModelText(model_path, text);
     try {
-      root = YAML::Load(in);
+      root = YAML::Load(text);
     } catch (const YAML::ParserException& e) {
       throw ModelError(model_path, e.mark.line + 1, e.mark.column + 1, "YAML syntax error: " + e.msg);
     }
+    if (!root.IsMap())
+      throw ModelError(model_path, root.Mark().line + 1, root.Mark().column + 1,
+                       "a model file must be a YAML mapping of sections (name:, states:, ...)");
   }
   ModelSettings s;
   if (root["name"] && root["name"].IsScalar()) s.name = root["name"].Scalar();

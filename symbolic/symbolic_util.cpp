@@ -79,6 +79,16 @@ std::string ReadFileOrThrow(const std::string& path) {
   return s.str();
 }
 
+void CheckModelText(const std::string& path, const std::string& text) {
+  const size_t nul = text.find('\0');
+  if (nul == std::string::npos) return;
+  const int line = 1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<long>(nul), '\n'));
+  const size_t line_start = text.rfind('\n', nul);
+  const int column = static_cast<int>(nul - (line_start == std::string::npos ? 0 : line_start + 1)) + 1;
+  throw ModelError(path, line, column, "the model file is not text (a NUL byte at offset " + std::to_string(nul) +
+                                           "): a model file is YAML, see docs/model-format.md");
+}
+
 ModelError::ModelError(const std::string& file, int line, int column, const std::string& message)
     : std::runtime_error(file + (line > 0 ? ":" + std::to_string(line) + ":" + std::to_string(column) : std::string()) +
                          ": error: " + message),

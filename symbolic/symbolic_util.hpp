@@ -18,4 +18,8 @@ std::string HashHex(const std::string& bytes);
 
 std::string ReadFileOrThrow(const std::string& path);
 
+// Throws ModelError at the first NUL byte: binary input is refused in costate's words, with the
+// file's name, before the YAML parser sees it.
+void CheckModelText(const std::string& path, const std::string& text);
+
 }  // namespace costate::symbolic

@@ -77,6 +77,15 @@ TEST_CASE("error: YAML syntax", "[symbolic]") {
 TEST_CASE("error: the file is not a mapping of sections", "[symbolic]") {
   CHECK_MODEL_ERROR("- a\n- b\n", "1:1: error: a model file must be a YAML mapping of sections (name:, states:, ...)");
   CHECK_MODEL_ERROR("", ": error: a model file must be a YAML mapping of sections (name:, states:, ...)");
+  // The settings are read first by `costate solve`: the same words, not yaml-cpp's.
+  CHECK_SETTINGS_ERROR("just a scalar\n", "1:1: error: a model file must be a YAML mapping of sections (name:, states:, ...)");
+}
+
+TEST_CASE("error: binary bytes are not a model file", "[symbolic]") {
+  const std::string binary = std::string("name: m\nab\x01\x02") + std::string(1, '\0') + "\xff\xfe";  // NUL: offset 12
+  const std::string message = "2:5: error: the model file is not text (a NUL byte at offset 12): a model file is YAML, see docs/model-format.md";
+  CHECK_MODEL_ERROR(binary, message);
+  CHECK_SETTINGS_ERROR(binary, message);
 }
 
 TEST_CASE("error: unknown symbol, with did-you-mean", "[symbolic]") {
