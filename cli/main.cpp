@@ -93,8 +93,9 @@ files written by solve:
 exit codes:
   0  converged (the necessary conditions hold, the minimum principle on every interval included)
   1  not converged, or a root where the controls do not minimise H (status "minimum principle
-     violated", naming the intervals and the control); the last iterate is still written
-  2  bad input
+     violated", naming the intervals and the control), or "interrupted" by SIGINT/SIGTERM (the
+     solve stops at its next evaluation); the last iterate is still written
+  2  bad input, or a result file that cannot be written (each is written whole, then renamed)
 )";
 
 }  // namespace

@@ -1,5 +1,8 @@
 // `costate solve`: model file -> cached plugin -> discretisation -> (continuation +) a backend chosen
 // by name (newton, kinsol, ceres: adapters/registry) -> files. Also `costate solvers`.
+#include <signal.h>
+
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -15,6 +18,7 @@
 #include "costate/adapters/registry.hpp"
 #include "costate/discretisation.hpp"
 #include "costate/errors.hpp"
+#include "costate/output_file.hpp"
 #include "costate/newton/continuation.hpp"
 #include "costate/newton/newton_solver.hpp"
 #include "costate/symbolic/generator.hpp"
@@ -26,6 +30,22 @@ namespace costate::cli {
 namespace fs = std::filesystem;
 
 namespace {
+
+// Set by SIGINT or SIGTERM during a solve: the discretisation's evaluations then fail, every backend
+// stops at its next evaluation, and the last iterate is written with status "interrupted". The
+// handler is reset by its first signal, so a second one ends the process at once.
+std::atomic<bool> g_interrupted{false};
+extern "C" void OnInterrupt(int) { g_interrupted = true; }
+
+void CatchInterrupts() {
+  struct sigaction action {};
+  action.sa_handler = OnInterrupt;
+  sigemptyset(&action.sa_mask);
+  action.sa_flags = SA_RESETHAND;
+  sigaction(SIGINT, &action, nullptr);
+  sigaction(SIGTERM, &action, nullptr);
+}
+
 
 // Writes to two streams (the terminal and the iteration log).
 class TeeBuffer : public std::streambuf {
@@ -386,6 +406,9 @@ int Solve(const std::vector<std::string>& raw_args) {
     std::cerr << "costate solve: cannot create " << outdir.string() << ": " << ec.message() << "\n";
     return kExitBadInput;
   }
+  // Results from before (--force) go first: a run killed before it writes its own never leaves an
+  // old summary.json beside a new solution.csv.
+  for (const char* f : {"summary.json", "solution.csv", "solution_midpoints.csv"}) fs::remove(outdir / f, ec);
   std::ofstream log_file(outdir / "iterations.log");
   TeeBuffer tee(args.quiet ? nullptr : std::cout.rdbuf(), log_file.rdbuf());
   std::ostream log(&tee);
@@ -413,6 +436,9 @@ int Solve(const std::vector<std::string>& raw_args) {
       phases.push_back(phase);
     }
   }
+  g_interrupted = false;
+  CatchInterrupts();
+  disc->SetInterruptFlag(&g_interrupted);
   const auto solve_start = Clock::now();
   bool converged = false;
   std::string message;
@@ -462,7 +488,7 @@ int Solve(const std::vector<std::string>& raw_args) {
   // with the inner-Newton controls regularised (control_regularisation from 1 to 0 ahead of the
   // model's continuation), then from the direct transcription on a coarse mesh; each at the first
   // solve's constants.
-  const bool fall_back = !converged && args.start == "auto" && args.guess.empty();
+  const bool fall_back = !converged && args.start == "auto" && args.guess.empty() && !g_interrupted;
   const std::vector<double> z_first = fall_back ? z : std::vector<double>();
   int attempt_start = 0;  // iterations before the current attempt
   auto record_failure = [&](const std::string& what, const std::string& next) {
@@ -502,7 +528,7 @@ int Solve(const std::vector<std::string>& raw_args) {
       log << "start: no least-squares costates: " << st.message << "\n";
     }
   }
-  if (!converged && fall_back && args.solver == "newton") {
+  if (!converged && fall_back && !g_interrupted && args.solver == "newton") {
     const std::vector<std::pair<std::string, std::string>> user = backend->OptionValues();
     auto restore = [&] {
       std::string why;
@@ -511,7 +537,7 @@ int Solve(const std::vector<std::string>& raw_args) {
     for (const auto& [option, value] : std::vector<std::pair<std::string, std::string>>{{"relaxed_acceptance", "1"}, {"initial_damping", "0.01"}})
       for (const bool with_estimate : {false, true}) {
         // Another globalisation cannot help a solve that could not even start (controls undefined).
-        if (converged || !(with_estimate ? estimated_started : first_started)) continue;
+        if (converged || g_interrupted || !(with_estimate ? estimated_started : first_started)) continue;
         const std::string what = option + " = " + value;
         record_failure(tried, "the model's guess again" + std::string(with_estimate ? " with least-squares costates" : "") +
                                   " and the Newton option " + what);
@@ -524,7 +550,7 @@ int Solve(const std::vector<std::string>& raw_args) {
         if (converged) start_used = label(with_estimate, what);
       }
   }
-  if (!converged && fall_back && disc->GetProblem().FindConstant(symbolic::kControlRegularisation) >= 0) {
+  if (!converged && fall_back && !g_interrupted && disc->GetProblem().FindConstant(symbolic::kControlRegularisation) >= 0) {
     record_failure(tried, "the model's guess again" + std::string(estimated ? " with least-squares costates" : "") +
                               " and the controls regularised");
     tried = "the solve with " + std::string(estimated ? "least-squares costates and " : "") + "the controls regularised";
@@ -536,7 +562,7 @@ int Solve(const std::vector<std::string>& raw_args) {
     attempt(&z, regularised);
     if (converged) start_used = label(estimated, "regularised controls");
   }
-  if (!converged && fall_back) {
+  if (!converged && fall_back && !g_interrupted) {
     record_failure(tried, "starting again from the direct transcription");
     bool have_direct = false;
     std::vector<std::string> notes;
@@ -550,6 +576,9 @@ int Solve(const std::vector<std::string>& raw_args) {
       z = z_first;  // no direct start: the first attempt's last iterate is the result
     }
   }
+  const bool interrupted = g_interrupted && !converged;
+  disc->SetInterruptFlag(nullptr);  // the results below evaluate the last iterate
+  if (interrupted) message = "interrupted by a signal (SIGINT or SIGTERM) after " + std::to_string(iterations) + " iterations";
   const double solve_seconds = std::chrono::duration<double>(Clock::now() - solve_start).count();
   log << (converged ? "converged" : "NOT converged") << (message.empty() ? "" : ": " + message) << "\n";
   log.flush();
@@ -559,13 +588,19 @@ int Solve(const std::vector<std::string>& raw_args) {
   ObjectiveValue objective;
   std::vector<double> sensitivity;
   EvalStatus st = disc->MakeSolution(z.data(), &solution);
-  solution.WriteCsv((outdir / "solution.csv").string(), (outdir / "solution_midpoints.csv").string());
+  try {
+    solution.WriteCsv((outdir / "solution.csv").string(), (outdir / "solution_midpoints.csv").string());
+  } catch (const std::exception& e) {
+    std::cerr << "costate solve: " << e.what() << "\n";
+    return kExitBadInput;
+  }
   EvalStatus obj_status = disc->Objective(z.data(), &objective);
   EvalStatus sens_status = converged ? disc->Sensitivity(z.data(), &sensitivity) : EvalStatus{};
   // The minimum principle at the final iterate (the backend has already refused a root that fails it).
   const MinimumPrincipleCheck minimum = disc->CheckMinimumPrinciple(z.data());
   const bool rejected = last.status == SolveStatus::kRootRejected;
   const std::string status = converged                ? "converged"
+                             : interrupted             ? "interrupted"
                              : rejected && !minimum.ok ? "minimum principle violated"
                              : rejected                ? "not a solution"
                                                        : "not converged";
@@ -640,7 +675,12 @@ int Solve(const std::vector<std::string>& raw_args) {
       .Field("compile", build.compile_seconds).Field("solve", solve_seconds)
       .Field("evaluation", last.timings.evaluation).Field("solver", last.timings.solver).EndObject();
   j.EndObject();
-  std::ofstream(outdir / "summary.json") << j.str();
+  try {
+    WriteFileAtomically((outdir / "summary.json").string(), j.str());
+  } catch (const OutputError& e) {
+    std::cerr << "costate solve: " << e.what() << "\n";
+    return kExitBadInput;
+  }
 
   if (!args.quiet) {
     if (obj_status.ok()) std::cout << "objective " << objective.total << " (penalty part " << objective.penalty << ")\n";

@@ -13,6 +13,7 @@ add_library(costate_plugin
   src/discretisation.cpp
   src/loader.cpp
   src/mesh.cpp
+  src/output_file.cpp
   src/problem.cpp
   src/solution.cpp)
 add_library(costate::plugin ALIAS costate_plugin)

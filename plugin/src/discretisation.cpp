@@ -1071,7 +1071,12 @@ EvalStatus Discretisation::MomentumJacobian(int k, double* values, Workspace& ws
   return {};
 }
 
+EvalStatus Discretisation::Interrupted() const {
+  return interrupt_ && interrupt_->load() ? Failure(-1, "interrupted by a signal (SIGINT or SIGTERM)") : EvalStatus{};
+}
+
 EvalStatus Discretisation::Residual(const double* z, double* f) {
+  if (EvalStatus st = Interrupted(); !st.ok()) return st;
   const costate_model& model = problem_.Model();
   const BlockPattern& pm = problem_.Pattern(Block::kM);
   const std::vector<std::string>& eq = problem_.EquationNames();
@@ -1108,6 +1113,7 @@ EvalStatus Discretisation::Residual(const double* z, double* f) {
 }
 
 EvalStatus Discretisation::Jacobian(const double* z, double* values) {
+  if (EvalStatus st = Interrupted(); !st.ok()) return st;
   const costate_model& model = problem_.Model();
   const std::vector<std::string>& eq = problem_.EquationNames();
   const int intervals = mesh_.Intervals();

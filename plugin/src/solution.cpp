@@ -7,8 +7,10 @@
 #include <cstdio>
 #include <fstream>
 #include <limits>
+#include <sstream>
 
 #include "costate/errors.hpp"
+#include "costate/output_file.hpp"
 #include "costate/mesh.hpp"
 #include "costate/problem.hpp"
 #include "csv.hpp"
@@ -91,40 +93,40 @@ void Solution::WriteCsv(const std::string& path, const std::string& midpoint_pat
   }
   const std::string normalised = independent + "_normalised";
   const std::vector<double> t = PhysicalNodes();
+  // Each file complete or not replaced (WriteFileAtomically): the midpoints first, so that a
+  // solution.csv is never newer than the midpoints beside it.
+  const std::string mid_path = midpoint_path.empty() ? MidpointPath(path) : midpoint_path;
   {
-    std::ofstream out(path);
-    if (!out) throw InputError("cannot write '" + path + "'");
+    std::ostringstream out;
     if (free_final) out << normalised << ',';
     out << independent;
-    for (const std::string& x : state_names) out << ',' << x;
-    for (const std::string& x : state_names) out << ",lambda_" << x;
     for (const std::string& u : control_names) out << ',' << u;
     out << '\n';
-    for (int k = 0; k <= intervals; ++k) {
-      if (free_final) out << detail::FormatDouble(nodes[k]) << ',';
-      out << detail::FormatDouble(t[k]);
-      for (int j = 0; j < 2 * n; ++j) out << ',' << detail::FormatDouble(y[static_cast<size_t>(k) * 2 * n + j]);
-      for (int i = 0; i < m; ++i) out << ',' << detail::FormatDouble(s->u_nodes[static_cast<size_t>(k) * m + i]);
+    const bool have_u = static_cast<int>(u_midpoints.size()) == intervals * m;
+    for (int k = 0; k < intervals; ++k) {
+      const double zbar = 0.5 * (nodes[k] + nodes[k + 1]);
+      if (free_final) out << detail::FormatDouble(zbar) << ',';
+      out << detail::FormatDouble(0.5 * (t[k] + t[k + 1]));
+      for (int i = 0; i < m; ++i) out << ',' << detail::FormatDouble(have_u ? u_midpoints[static_cast<size_t>(k) * m + i] : kNaN);
       out << '\n';
     }
-    if (!out) throw InputError("error while writing '" + path + "'");
+    WriteFileAtomically(mid_path, out.str());
   }
-  const std::string mid_path = midpoint_path.empty() ? MidpointPath(path) : midpoint_path;
-  std::ofstream out(mid_path);
-  if (!out) throw InputError("cannot write '" + mid_path + "'");
+  std::ostringstream out;
   if (free_final) out << normalised << ',';
   out << independent;
+  for (const std::string& x : state_names) out << ',' << x;
+  for (const std::string& x : state_names) out << ",lambda_" << x;
   for (const std::string& u : control_names) out << ',' << u;
   out << '\n';
-  const bool have_u = static_cast<int>(u_midpoints.size()) == intervals * m;
-  for (int k = 0; k < intervals; ++k) {
-    const double zbar = 0.5 * (nodes[k] + nodes[k + 1]);
-    if (free_final) out << detail::FormatDouble(zbar) << ',';
-    out << detail::FormatDouble(0.5 * (t[k] + t[k + 1]));
-    for (int i = 0; i < m; ++i) out << ',' << detail::FormatDouble(have_u ? u_midpoints[static_cast<size_t>(k) * m + i] : kNaN);
+  for (int k = 0; k <= intervals; ++k) {
+    if (free_final) out << detail::FormatDouble(nodes[k]) << ',';
+    out << detail::FormatDouble(t[k]);
+    for (int j = 0; j < 2 * n; ++j) out << ',' << detail::FormatDouble(y[static_cast<size_t>(k) * 2 * n + j]);
+    for (int i = 0; i < m; ++i) out << ',' << detail::FormatDouble(s->u_nodes[static_cast<size_t>(k) * m + i]);
     out << '\n';
   }
-  if (!out) throw InputError("error while writing '" + mid_path + "'");
+  WriteFileAtomically(path, out.str());
 }
 
 Solution Solution::ReadCsv(const std::string& path, const Problem& problem, std::vector<std::string>* notes) {

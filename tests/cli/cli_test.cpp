@@ -20,10 +20,11 @@ struct Run {
   std::string output;  // stdout and stderr
 };
 
-Run Costate(const std::string& args) {
+// A shell command in the test directory with the test cache; stdout and stderr collected.
+Run Shell(const std::string& line) {
   fs::create_directories(COSTATE_TEST_TMP_DIR);
   const std::string command = std::string("cd '") + COSTATE_TEST_TMP_DIR + "' && COSTATE_CACHE_DIR='" +
-                              COSTATE_TEST_CACHE_DIR + "' '" + COSTATE_EXE + "' " + args + " 2>&1";
+                              COSTATE_TEST_CACHE_DIR + "' " + line + " 2>&1";
   Run r;
   FILE* pipe = popen(command.c_str(), "r");
   REQUIRE(pipe != nullptr);
@@ -34,6 +35,8 @@ Run Costate(const std::string& args) {
   r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return r;
 }
+
+Run Costate(const std::string& args) { return Shell("'" + std::string(COSTATE_EXE) + "' " + args); }
 
 std::string Example(const std::string& name) { return std::string(COSTATE_EXAMPLES_DIR) + "/" + name + ".yaml"; }
 
@@ -159,6 +162,34 @@ TEST_CASE("solve: a cached plugin truncated on disk is rebuilt, not loaded (exit
   CHECK(solve.code == 0);
   CHECK(solve.output.find("costate solve: the cached plugin " + plugin + " is damaged or foreign") != std::string::npos);
   CHECK(solve.output.find("rebuilt") != std::string::npos);
+}
+
+TEST_CASE("solve: SIGTERM during a solve writes the last iterate with status interrupted (exit 1)", "[cli]") {
+  // A lap of the point mass on the embedded circuit: long enough to be interrupted. The plugin is
+  // built first, and the signal is sent once iterations.log shows Newton iterations.
+  const std::string work = Out("interrupted");
+  fs::remove_all(work);
+  REQUIRE(Costate("track export embedded:costate_ring -o " + work + "/ring").code == 0);
+  const std::string model = std::string(COSTATE_EXAMPLES_DIR) + "/laps/point_mass_ring.yaml";
+  REQUIRE(Costate("build " + model).code == 0);
+  const std::string data = " --data kappa=" + work + "/ring/kappa.csv --data wL=" + work + "/ring/wL.csv --data wR=" + work + "/ring/wR.csv";
+  const std::string out = work + "/solve";
+  const std::string script = "'" + std::string(COSTATE_EXE) + "' solve " + model + data + " --mesh 1500 -o " + out +
+                             " --quiet & pid=$!; for i in $(seq 600); do grep -q '^ *3 ' " + out +
+                             "/iterations.log 2>/dev/null && break; sleep 0.1; done; kill -TERM $pid; wait $pid; echo exit=$?";
+  std::ofstream(work + "/interrupt.sh") << script << "\n";
+  Run run = Shell("sh " + work + "/interrupt.sh");
+  INFO(run.output);
+  CHECK(run.output.find("exit=1") != std::string::npos);
+  CHECK(run.output.find("costate solve: interrupted: interrupted by a signal (SIGINT or SIGTERM)") != std::string::npos);
+  const std::string summary = Slurp(fs::path(out) / "summary.json");
+  CHECK(summary.find("\"status\": \"interrupted\"") != std::string::npos);
+  // The last iterate: a complete solution.csv on the 1500 intervals, no temporary files left.
+  std::ifstream csv(fs::path(out) / "solution.csv");
+  int lines = 0;
+  for (std::string line; std::getline(csv, line);) ++lines;
+  CHECK(lines == 1 + 1501);
+  for (const auto& entry : fs::directory_iterator(out)) CHECK(entry.path().filename().string().find(".tmp-") == std::string::npos);
 }
 
 TEST_CASE("solve --guess takes the boundary parameters from the summary.json beside the CSV", "[cli]") {

@@ -1,9 +1,11 @@
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 
 #include "costate/discretisation.hpp"
 #include "costate/errors.hpp"
+#include "costate/output_file.hpp"
 #include "costate/solution.hpp"
 #include "test_support.hpp"
 
@@ -218,4 +220,24 @@ TEST_CASE("free final time: normalised and physical columns", "[plugin][solution
   CHECK(z[d.NodeOffset(1) + 1] == 1.5);
   REQUIRE(costate_test::NewtonSolve(d, &z) < 1e-12);
   CHECK(z[d.NodeOffset(4) + 1] == Approx(1.0));
+}
+
+TEST_CASE("result files are replaced whole or not at all", "[plugin][solution]") {
+  const std::string dir = std::string(COSTATE_TEST_TMP) + "/atomic";
+  std::filesystem::create_directories(dir);
+  const std::string path = dir + "/summary.json";
+  costate::WriteFileAtomically(path, "old");
+  costate::WriteFileAtomically(path, "new contents");
+  std::ifstream in(path);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  CHECK(text == "new contents");
+  int leftovers = 0;  // no temporary file stays behind
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) leftovers += entry.path().filename() != "summary.json";
+  CHECK(leftovers == 0);
+  // A directory that cannot hold the file (here: its parent is a regular file): the path and the
+  // system's reason, and the old file is untouched.
+  CHECK_THROWS_WITH(costate::WriteFileAtomically(path + "/inside", "x"),
+                    Catch::Contains("cannot write " + path + "/inside") && Catch::Contains("Not a directory"));
+  std::ifstream again(path);
+  CHECK(std::string((std::istreambuf_iterator<char>(again)), std::istreambuf_iterator<char>()) == "new contents");
 }

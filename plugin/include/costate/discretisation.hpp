@@ -23,6 +23,7 @@
 // thread, or a later per-thread workspace; the generated code itself is thread-safe).
 #pragma once
 
+#include <atomic>
 #include <functional>
 #include <map>
 #include <memory>
@@ -133,6 +134,10 @@ class Discretisation final : public NonlinearSystem {
   void SetConstants(const std::vector<double>& values);     // throws std::invalid_argument on size
   void ResetConstants();
 
+  // While *flag is true every Residual and Jacobian fails (unrecoverable, "interrupted"): a signal
+  // handler sets it, and every backend stops at its next evaluation. nullptr (the default): never.
+  void SetInterruptFlag(const std::atomic<bool>* flag) { interrupt_ = flag; }
+
   // Replaces the table of one data function (same checks as the constructor).
   void SetData(const std::string& name, DataTable table);
 
@@ -227,6 +232,8 @@ class Discretisation final : public NonlinearSystem {
   std::vector<char> sample_below_;
   bool has_periodic_ = false;
   bool record_curvature_ = false;  // CheckMinimumPrinciple: every interval records its eigenvalue
+  const std::atomic<bool>* interrupt_ = nullptr;
+  EvalStatus Interrupted() const;
   bool fixed_controls_ = false;    // EstimateCostates: the controls stay at the warm starts, du/dy = 0
   std::vector<double> threshold_y_, threshold_rho_;
 

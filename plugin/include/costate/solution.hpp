@@ -53,8 +53,9 @@ struct Solution {
   // The independent variable at the nodes (physical, also for free-final problems).
   std::vector<double> PhysicalNodes() const;
 
-  // Throws InputError when a file cannot be written or the sizes are inconsistent.
-  // An empty midpoint_path means MidpointPath(path).
+  // Throws InputError when the sizes are inconsistent, OutputError when a file cannot be written
+  // (each file is replaced atomically or not at all: WriteFileAtomically). An empty midpoint_path
+  // means MidpointPath(path).
   void WriteCsv(const std::string& path, const std::string& midpoint_path = "") const;
   // "run/solution.csv" -> "run/solution_midpoints.csv".
   static std::string MidpointPath(const std::string& path);
