@@ -16,6 +16,21 @@ if(CCACHE_PROGRAM)
 endif()
 
 option(COSTATE_BUILD_TESTS "Build the Catch2 test suite" ON)
+# Sanitizers for every target and for the plugins the build generates (docs/testing.md), e.g.
+# -DCOSTATE_SANITIZE=address,undefined; COSTATE_FUZZ builds the libFuzzer harnesses of tests/fuzz
+# (clang only; it instruments every target for coverage).
+set(COSTATE_SANITIZE "" CACHE STRING "Comma-separated -fsanitize= list for all targets and the generated plugins")
+option(COSTATE_FUZZ "Build the libFuzzer harnesses (tests/fuzz, needs clang)" OFF)
+if(COSTATE_SANITIZE)
+  add_compile_options(-fsanitize=${COSTATE_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${COSTATE_SANITIZE})
+endif()
+if(COSTATE_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "COSTATE_FUZZ needs clang: -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(CostateModel)
 

@@ -43,6 +43,8 @@ solve options:
                            (costate solvers NAME lists them; an unknown name is an error)
   --tol T                  newton: tolerance on the scaled correction (default 1e-10)
   --max-iterations K       iteration limit per solve of any backend (default 200)
+  --time-limit S           stop the solve after S seconds of wall time (after generation and
+                           compilation): status "time limit reached", the last iterate written, exit 1
   --continuation NAME=A:B  replace the model's continuation by one phase blending NAME from A to B;
                            repeatable (all in one phase)
   --no-continuation        solve once at the constants' values, ignoring the model's continuation
@@ -93,8 +95,8 @@ files written by solve:
 exit codes:
   0  converged (the necessary conditions hold, the minimum principle on every interval included)
   1  not converged, or a root where the controls do not minimise H (status "minimum principle
-     violated", naming the intervals and the control), or "interrupted" by SIGINT/SIGTERM (the
-     solve stops at its next evaluation); the last iterate is still written
+     violated", naming the intervals and the control), "interrupted" by SIGINT/SIGTERM or
+     "time limit reached" (the solve stops at its next evaluation); the last iterate is written
   2  bad input, or a result file that cannot be written (each is written whole, then renamed)
 )";
 

@@ -1,6 +1,8 @@
 // `costate solve`: model file -> cached plugin -> discretisation -> (continuation +) a backend chosen
 // by name (newton, kinsol, ceres: adapters/registry) -> files. Also `costate solvers`.
 #include <signal.h>
+#include <sys/time.h>
+#include <unistd.h>
 
 #include <atomic>
 #include <chrono>
@@ -34,16 +36,38 @@ namespace {
 // Set by SIGINT or SIGTERM during a solve: the discretisation's evaluations then fail, every backend
 // stops at its next evaluation, and the last iterate is written with status "interrupted". The
 // handler is reset by its first signal, so a second one ends the process at once.
+// --time-limit arms SIGALRM (setitimer), which stops the solve the same way.
 std::atomic<bool> g_interrupted{false};
+std::atomic<bool> g_timed_out{false};
 extern "C" void OnInterrupt(int) { g_interrupted = true; }
+extern "C" void OnAlarm(int) {
+  g_timed_out = true;
+  g_interrupted = true;
+}
 
-void CatchInterrupts() {
+void CatchInterrupts(double time_limit) {
   struct sigaction action {};
   action.sa_handler = OnInterrupt;
   sigemptyset(&action.sa_mask);
   action.sa_flags = SA_RESETHAND;
   sigaction(SIGINT, &action, nullptr);
   sigaction(SIGTERM, &action, nullptr);
+  if (time_limit > 0.0) {
+    struct sigaction alarm_action {};
+    alarm_action.sa_handler = OnAlarm;
+    sigemptyset(&alarm_action.sa_mask);
+    sigaction(SIGALRM, &alarm_action, nullptr);
+    itimerval timer{};
+    timer.it_value.tv_sec = static_cast<time_t>(time_limit);
+    timer.it_value.tv_usec = static_cast<suseconds_t>((time_limit - std::floor(time_limit)) * 1e6);
+    if (timer.it_value.tv_sec == 0 && timer.it_value.tv_usec == 0) timer.it_value.tv_usec = 1;
+    setitimer(ITIMER_REAL, &timer, nullptr);
+  }
+}
+
+void DisarmTimeLimit() {
+  itimerval off{};
+  setitimer(ITIMER_REAL, &off, nullptr);
 }
 
 
@@ -85,6 +109,7 @@ struct SolveArgs {
   bool tol_given = false;
   int max_iterations = 200;
   bool max_iterations_given = false;
+  double time_limit = 0.0;  // seconds of the solve (after generation and compilation); 0: none
   std::string solver = kDefaultBackend;
   std::vector<std::pair<std::string, std::string>> solver_options;  // --solver-option NAME=VALUE, in order
   std::vector<ContinuationParameter> continuation;
@@ -142,8 +167,10 @@ SolveArgs ParseSolveArgs(const std::vector<std::string>& args) {
       return args[++i];
     };
     if (arg == "--mesh") {
-      double n = ParseNumber(value(), "--mesh");
+      const std::string text = value();
+      double n = ParseNumber(text, "--mesh");
       if (n < 1 || n != std::floor(n)) BadArgument("--mesh needs a positive number of intervals");
+      if (n > 2147483647.0) BadArgument("--mesh " + text + " exceeds the 32-bit index range");
       a.mesh = static_cast<int>(n);
     } else if (arg == "--set") {
       auto [name, v] = SplitAssignment(value(), "--set");
@@ -163,6 +190,9 @@ SolveArgs ParseSolveArgs(const std::vector<std::string>& args) {
       a.tol = ParseNumber(value(), "--tol");
       if (!(a.tol > 0)) BadArgument("--tol must be positive");
       a.tol_given = true;
+    } else if (arg == "--time-limit") {
+      a.time_limit = ParseNumber(value(), "--time-limit");
+      if (!(a.time_limit > 0.0) || a.time_limit > 1e9) BadArgument("--time-limit needs a positive number of seconds");
     } else if (arg == "--max-iterations") {
       double k = ParseNumber(value(), "--max-iterations");
       if (k < 1 || k != std::floor(k)) BadArgument("--max-iterations needs a positive integer");
@@ -221,6 +251,40 @@ SolveArgs ParseSolveArgs(const std::vector<std::string>& args) {
     a.start = "guess";
   }
   return a;
+}
+
+// Refuses a mesh the machine cannot hold (Discretisation::Estimate against the memory the kernel
+// reports available) or that overflows 32-bit indices, before the mesh is built.
+void CheckMeshSize(const MeshSpec& spec, const Problem& problem) {
+  double intervals = spec.intervals;
+  if (!spec.segments.empty()) {
+    intervals = 0;
+    for (const auto& seg : spec.segments) intervals += seg.intervals;
+  }
+  const Discretisation::SizeEstimate e = Discretisation::Estimate(problem, intervals);
+  auto gib = [](double bytes) {
+    std::ostringstream s;
+    s.precision(3);
+    s << bytes / (1024.0 * 1024.0 * 1024.0) << " GiB";
+    return s.str();
+  };
+  const std::string what = "a mesh of " + std::to_string(static_cast<long long>(intervals)) + " intervals (" +
+                           std::to_string(static_cast<long long>(e.unknowns)) + " unknowns, about " +
+                           std::to_string(static_cast<long long>(e.jacobian_nonzeros)) + " Jacobian entries)";
+  if (e.unknowns > 2147483647.0 || e.jacobian_nonzeros > 2147483647.0)
+    throw InputError(what + " exceeds the 32-bit index range of the sparse Jacobian");
+  double available = 0.0;  // MemAvailable of /proc/meminfo, else the physical memory
+  std::ifstream meminfo("/proc/meminfo");
+  for (std::string key; meminfo >> key;) {
+    double kib = 0.0;
+    meminfo >> kib;
+    if (key == "MemAvailable:") available = kib * 1024.0;
+    meminfo.ignore(256, '\n');
+  }
+  if (!(available > 0.0)) available = static_cast<double>(sysconf(_SC_PHYS_PAGES)) * static_cast<double>(sysconf(_SC_PAGESIZE));
+  if (available > 0.0 && e.bytes > available)
+    throw InputError(what + " needs about " + gib(e.bytes) + " (estimate), more than the " + gib(available) +
+                     " of memory available: use fewer intervals");
 }
 
 MeshSpec ToMeshSpec(const symbolic::MeshSetting& s, int override_intervals) {
@@ -351,7 +415,9 @@ int Solve(const std::vector<std::string>& raw_args) {
     std::vector<double> constants = problem.DefaultConstants();
     for (const auto& [name, value] : args.set)
       if (const int i = problem.FindConstant(name); i >= 0) constants[i] = value;
-    Mesh mesh = Mesh::Build(ToMeshSpec(settings.mesh, args.mesh), problem.MeshBegin(), problem.MeshEnd(constants));
+    const MeshSpec mesh_spec = ToMeshSpec(settings.mesh, args.mesh);
+    CheckMeshSize(mesh_spec, problem);
+    Mesh mesh = Mesh::Build(mesh_spec, problem.MeshBegin(), problem.MeshEnd(constants));
     // The direct transcription (--start direct or auto, --solver ipopt) needs the tables the
     // Discretisation keeps.
     direct_data = args.start != "guess" || args.solver == "ipopt" ? data : Discretisation::DataTables();
@@ -437,7 +503,8 @@ int Solve(const std::vector<std::string>& raw_args) {
     }
   }
   g_interrupted = false;
-  CatchInterrupts();
+  g_timed_out = false;
+  CatchInterrupts(args.time_limit);
   disc->SetInterruptFlag(&g_interrupted);
   const auto solve_start = Clock::now();
   bool converged = false;
@@ -576,9 +643,17 @@ int Solve(const std::vector<std::string>& raw_args) {
       z = z_first;  // no direct start: the first attempt's last iterate is the result
     }
   }
+  DisarmTimeLimit();
   const bool interrupted = g_interrupted && !converged;
+  const bool timed_out = interrupted && g_timed_out;
   disc->SetInterruptFlag(nullptr);  // the results below evaluate the last iterate
-  if (interrupted) message = "interrupted by a signal (SIGINT or SIGTERM) after " + std::to_string(iterations) + " iterations";
+  if (timed_out) {
+    std::ostringstream limit;
+    limit << args.time_limit;
+    message = "the time limit of " + limit.str() + " s was reached after " + std::to_string(iterations) + " iterations";
+  } else if (interrupted) {
+    message = "interrupted by a signal (SIGINT or SIGTERM) after " + std::to_string(iterations) + " iterations";
+  }
   const double solve_seconds = std::chrono::duration<double>(Clock::now() - solve_start).count();
   log << (converged ? "converged" : "NOT converged") << (message.empty() ? "" : ": " + message) << "\n";
   log.flush();
@@ -600,6 +675,7 @@ int Solve(const std::vector<std::string>& raw_args) {
   const MinimumPrincipleCheck minimum = disc->CheckMinimumPrinciple(z.data());
   const bool rejected = last.status == SolveStatus::kRootRejected;
   const std::string status = converged                ? "converged"
+                             : timed_out               ? "time limit reached"
                              : interrupted             ? "interrupted"
                              : rejected && !minimum.ok ? "minimum principle violated"
                              : rejected                ? "not a solution"

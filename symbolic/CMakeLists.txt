@@ -21,3 +21,8 @@ add_library(costate::symbolic ALIAS costate_symbolic)
 target_include_directories(costate_symbolic PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(costate_symbolic PUBLIC PkgConfig::GINAC PRIVATE costate::abi yaml-cpp Threads::Threads)
+if(COSTATE_SANITIZE)
+  target_compile_definitions(costate_symbolic PRIVATE COSTATE_PLUGIN_SANITIZE="-fsanitize=${COSTATE_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all")
+else()
+  target_compile_definitions(costate_symbolic PRIVATE COSTATE_PLUGIN_SANITIZE="")
+endif()

@@ -130,7 +130,7 @@ BuildResult BuildPlugin(const std::string& model_path, const BuildOptions& optio
   int jobs = options.jobs > 0 ? options.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   const fs::path log = src / "build.log";
   std::string command = "make -C " + ShellQuote(src.string()) + " -j" + std::to_string(jobs) +
-                        " CXX=" + ShellQuote(compiler) + " OPT=" + ShellQuote(options.optimisation) +
+                        " CXX=" + ShellQuote(compiler) + " OPT=" + ShellQuote(options.optimisation + " " + kPluginSanitizeFlags) +
                         " TARGET=" + ShellQuote(library) + (options.verbose ? "" : " -s") + " > " +
                         ShellQuote(log.string()) + " 2>&1";
   auto compile_start = std::chrono::steady_clock::now();

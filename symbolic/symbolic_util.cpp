@@ -98,11 +98,14 @@ const char* const kGeneratorVersion = "costate-gen 0.1.0";
 
 extern const char* const kGeneratorSourceHash;  // generator_id.cpp, written by generator_id.cmake
 
+const char* const kPluginSanitizeFlags = COSTATE_PLUGIN_SANITIZE;
+
 std::string ModelHash(const std::string& model_path) {
   // The ABI's table size and the generator's own source hash are part of the key, so a changed ABI
-  // or a changed generator (same version string, other derivation) never reuses an old plugin.
+  // or a changed generator (same version string, other derivation) never reuses an old plugin; so
+  // are the sanitizer flags, so that a sanitizer build and a plain one never share a cached plugin.
   return HashHex(std::string(kGeneratorVersion) + " " + kGeneratorSourceHash + " abi " + std::to_string(COSTATE_ABI_VERSION) + " size " +
-                 std::to_string(sizeof(costate_model)) + '\0' + ReadFileOrThrow(model_path));
+                 std::to_string(sizeof(costate_model)) + " flags " + kPluginSanitizeFlags + '\0' + ReadFileOrThrow(model_path));
 }
 
 }  // namespace costate::symbolic

@@ -18,6 +18,10 @@ std::string HashHex(const std::string& bytes);
 
 std::string ReadFileOrThrow(const std::string& path);
 
+// Compiler flags the generated plugins get beyond the optimisation: those of a sanitizer build
+// (-DCOSTATE_SANITIZE), so that the plugins are checked like the code that loads them; "" otherwise.
+extern const char* const kPluginSanitizeFlags;
+
 // Throws ModelError at the first NUL byte: binary input is refused in costate's words, with the
 // file's name, before the YAML parser sees it.
 void CheckModelText(const std::string& path, const std::string& text);

@@ -142,6 +142,21 @@ Discretisation::Discretisation(Problem problem, Mesh mesh, DataTables data, Disc
 
 Discretisation::~Discretisation() = default;
 
+Discretisation::SizeEstimate Discretisation::Estimate(const Problem& problem, double intervals) {
+  const double ny = 2.0 * problem.NumStates(), m = problem.NumControls();
+  // The local block: the union of M, d(Mv)/dy, dn/dy and the fill dn/du du/dy, at most ny^2.
+  const double block = std::min(ny * ny, static_cast<double>(problem.Pattern(Block::kM).nnz() + problem.Pattern(Block::kDMvDy).nnz() +
+                                                              problem.Pattern(Block::kDnDy).nnz()) +
+                                             problem.Pattern(Block::kDnDu).nnz() * (m > 0 ? ny : 0.0));
+  SizeEstimate e;
+  e.unknowns = ny * (intervals + 1.0) + problem.NumParams();
+  e.jacobian_nonzeros = 2.0 * block * intervals + 2.0 * ny * ny;
+  // Per Jacobian entry: value and row index, two scatter maps, the LU's factors at a fill of 4;
+  // per unknown: the Newton's and the backends' work vectors.
+  e.bytes = e.jacobian_nonzeros * (8.0 + 4.0 + 8.0 + 4.0 * 12.0) + e.unknowns * 8.0 * 30.0;
+  return e;
+}
+
 // Sized for this problem; after BuildPattern (the block buffers need nnz_block_).
 std::unique_ptr<Discretisation::Workspace> Discretisation::MakeWorkspace() const {
   auto owned = std::make_unique<Workspace>();
@@ -1072,7 +1087,7 @@ EvalStatus Discretisation::MomentumJacobian(int k, double* values, Workspace& ws
 }
 
 EvalStatus Discretisation::Interrupted() const {
-  return interrupt_ && interrupt_->load() ? Failure(-1, "interrupted by a signal (SIGINT or SIGTERM)") : EvalStatus{};
+  return interrupt_ && interrupt_->load() ? Failure(-1, "interrupted (a signal or the time limit)") : EvalStatus{};
 }
 
 EvalStatus Discretisation::Residual(const double* z, double* f) {

@@ -3,9 +3,11 @@
 #include <catch2/catch.hpp>
 
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -23,8 +25,8 @@ struct Run {
 // A shell command in the test directory with the test cache; stdout and stderr collected.
 Run Shell(const std::string& line) {
   fs::create_directories(COSTATE_TEST_TMP_DIR);
-  const std::string command = std::string("cd '") + COSTATE_TEST_TMP_DIR + "' && COSTATE_CACHE_DIR='" +
-                              COSTATE_TEST_CACHE_DIR + "' " + line + " 2>&1";
+  const std::string command = std::string("cd '") + COSTATE_TEST_TMP_DIR + "' && export COSTATE_CACHE_DIR='" +
+                              COSTATE_TEST_CACHE_DIR + "' && { " + line + "; } 2>&1";
   Run r;
   FILE* pipe = popen(command.c_str(), "r");
   REQUIRE(pipe != nullptr);
@@ -190,6 +192,58 @@ TEST_CASE("solve: SIGTERM during a solve writes the last iterate with status int
   for (std::string line; std::getline(csv, line);) ++lines;
   CHECK(lines == 1 + 1501);
   for (const auto& entry : fs::directory_iterator(out)) CHECK(entry.path().filename().string().find(".tmp-") == std::string::npos);
+}
+
+TEST_CASE("solve: a mesh the machine cannot hold is refused before allocating, with the estimate (exit 2)", "[cli]") {
+  fs::remove_all(Out("huge_mesh"));
+  Run huge = Costate("solve " + Example("dadebo") + " --mesh 200000000 -o " + Out("huge_mesh") + " --quiet");
+  INFO(huge.output);
+  CHECK(huge.code == 2);
+  CHECK(huge.output.find("a mesh of 200000000 intervals (400000002 unknowns, about") != std::string::npos);
+  CHECK(huge.output.find("GiB (estimate), more than the") != std::string::npos);
+  CHECK_FALSE(fs::exists(fs::path(Out("huge_mesh")) / "summary.json"));
+  Run indices = Costate("solve " + Example("dadebo") + " --mesh 1000000000 -o " + Out("huge_mesh") + " --quiet");
+  CHECK(indices.code == 2);
+  CHECK(indices.output.find("a mesh of 1000000000 intervals (2000000002 unknowns, about 8000000008 Jacobian entries) "
+                            "exceeds the 32-bit index range of the sparse Jacobian") != std::string::npos);
+  Run overflow = Costate("solve " + Example("dadebo") + " --mesh 3000000000 -o " + Out("huge_mesh") + " --quiet");
+  CHECK(overflow.code == 2);
+  CHECK(overflow.output.find("--mesh 3000000000 exceeds the 32-bit index range") != std::string::npos);
+}
+
+TEST_CASE("solve --time-limit ends a long solve cleanly with its last iterate (exit 1)", "[cli]") {
+  const std::string work = Out("time_limit");
+  fs::remove_all(work);
+  REQUIRE(Costate("track export embedded:costate_ring -o " + work + "/ring").code == 0);
+  const std::string model = std::string(COSTATE_EXAMPLES_DIR) + "/laps/point_mass_ring.yaml";
+  const std::string data = " --data kappa=" + work + "/ring/kappa.csv --data wL=" + work + "/ring/wL.csv --data wR=" + work + "/ring/wR.csv";
+  Run run = Costate("solve " + model + data + " --mesh 1500 --time-limit 2 -o " + work + "/solve --quiet");
+  INFO(run.output);
+  CHECK(run.code == 1);
+  CHECK(run.output.find("costate solve: time limit reached: the time limit of 2 s was reached after") != std::string::npos);
+  const std::string summary = Slurp(fs::path(work) / "solve" / "summary.json");
+  CHECK(summary.find("\"status\": \"time limit reached\"") != std::string::npos);
+  CHECK(fs::file_size(fs::path(work) / "solve" / "solution.csv") > 1000);
+}
+
+TEST_CASE("solve: two runs of one new model started at once both succeed", "[cli]") {
+  // A model no other run has compiled (its hash is new on every run of the test): both processes
+  // generate and compile it; each writes its own library and the cache stays consistent.
+  const std::string model = WriteModel("concurrent_build", Slurp(Example("lqr_scalar")) + "# concurrent build " +
+                                                               std::to_string(::getpid()) + " " + std::to_string(std::time(nullptr)) + "\n");
+  fs::remove_all(Out("concurrent_a"));
+  fs::remove_all(Out("concurrent_b"));
+  const std::string exe = "'" + std::string(COSTATE_EXE) + "'";
+  Run both = Shell("(" + exe + " solve " + model + " -o " + Out("concurrent_a") + " --quiet; echo a=$?) & (" + exe + " solve " + model +
+                   " -o " + Out("concurrent_b") + " --quiet; echo b=$?) & wait");
+  INFO(both.output);
+  CHECK(both.output.find("a=0") != std::string::npos);
+  CHECK(both.output.find("b=0") != std::string::npos);
+  CHECK(Slurp(fs::path(Out("concurrent_a")) / "summary.json") .find("\"status\": \"converged\"") != std::string::npos);
+  // A third run takes the cached plugin.
+  Run third = Costate("solve " + model + " -o " + Out("concurrent_a") + " --force");
+  CHECK(third.code == 0);
+  CHECK(third.output.find("plugin from cache") != std::string::npos);
 }
 
 TEST_CASE("solve --guess takes the boundary parameters from the summary.json beside the CSV", "[cli]") {

@@ -119,6 +119,17 @@ class Discretisation final : public NonlinearSystem {
   // the iterate lies outside a barrier's domain), else empty.
   std::string RootDefect(const double* z) override;
 
+  // Bytes a discretisation of `problem` on `intervals` intervals and its Newton solve need, from
+  // above (the Jacobian pattern and values, its scatter maps, a sparse LU with a fill of 4, about
+  // 30 work vectors), and the unknowns and Jacobian entries, which must fit 32-bit indices: a mesh
+  // too large for the machine is refused before anything is allocated.
+  struct SizeEstimate {
+    double bytes = 0.0;
+    double unknowns = 0.0;
+    double jacobian_nonzeros = 0.0;
+  };
+  static SizeEstimate Estimate(const Problem& problem, double intervals);
+
   const Problem& GetProblem() const { return problem_; }
   const Mesh& GetMesh() const { return mesh_; }
   const DiscretisationOptions& Options() const { return options_; }
@@ -135,7 +146,7 @@ class Discretisation final : public NonlinearSystem {
   void ResetConstants();
 
   // While *flag is true every Residual and Jacobian fails (unrecoverable, "interrupted"): a signal
-  // handler sets it, and every backend stops at its next evaluation. nullptr (the default): never.
+  // handler or a time limit sets it, and every backend stops at its next evaluation. nullptr (the default): never.
   void SetInterruptFlag(const std::atomic<bool>* flag) { interrupt_ = flag; }
 
   // Replaces the table of one data function (same checks as the constructor).
