@@ -438,6 +438,7 @@ Road FitCentreline(const CentrelineData& data, const CentrelineFitOptions& optio
   // third derivative, hence d kappa / ds, jumps there, and the Road's Hermite interpolation of kappa
   // stays exact to round-off inside each interval only with both slopes.
   const std::vector<double>& knots = fit.x.Knots();
+  CheckRoadSampleCount(length, options.sample_step, who);
   std::vector<RoadPoint> samples;
   samples.reserve(static_cast<size_t>(length / options.sample_step) + 3 * n);
   double psi_previous = 0.0;

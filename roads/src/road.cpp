@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <iomanip>
 #include <sstream>
 
@@ -71,6 +72,15 @@ double RoadPoint::LeftX() const { return x - width_left * std::sin(psi); }
 double RoadPoint::LeftY() const { return y + width_left * std::cos(psi); }
 double RoadPoint::RightX() const { return x + width_right * std::sin(psi); }
 double RoadPoint::RightY() const { return y - width_right * std::cos(psi); }
+
+void CheckRoadSampleCount(double length, double step, const std::string& who) {
+  const double count = length / step;
+  if (std::isfinite(count) && count <= kMaxRoadSamples) return;
+  char text[160];
+  std::snprintf(text, sizeof text, ": the road is %.6g m long: %.3g samples at a step of %.6g m, more than the %.3g allowed",
+                length, count, step, kMaxRoadSamples);
+  throw InputError(who + text + " (a point far off the others?)");
+}
 
 Road::Road(std::vector<RoadPoint> samples, bool closed, RoadInfo info, std::vector<double> breakpoints)
     : samples_(std::move(samples)), breakpoints_(std::move(breakpoints)), closed_(closed), info_(std::move(info)) {

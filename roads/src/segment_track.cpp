@@ -454,6 +454,9 @@ SegmentTrack ReadSegmentTrack(const std::string& path) {
 Road BuildRoad(const SegmentTrack& track, double sample_step) {
   if (!(sample_step > 0.0)) throw InputError("segment track sample step must be positive");
   if (track.segments.empty()) throw InputError(track.origin + ": no segments");
+  double total = 0.0;
+  for (const Segment& seg : track.segments) total += seg.length;
+  CheckRoadSampleCount(total, sample_step, track.origin);
   std::vector<RoadPoint> samples;
   std::vector<double> breakpoints;
   Pose pose{track.start_x, track.start_y, track.start_heading};

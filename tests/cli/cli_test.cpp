@@ -471,8 +471,9 @@ TEST_CASE("gen writes deterministic sources and --help documents the exit codes"
   CHECK(help.code == 0);
   CHECK(help.output.find("  0  converged (the necessary conditions hold, the minimum principle on every interval included)\n"
                          "  1  not converged, or a root where the controls do not minimise H (status \"minimum principle\n"
-                         "     violated\", naming the intervals and the control); the last iterate is still written\n"
-                         "  2  bad input") != std::string::npos);
+                         "     violated\", naming the intervals and the control), \"interrupted\" by SIGINT/SIGTERM or\n"
+                         "     \"time limit reached\" (the solve stops at its next evaluation); the last iterate is written\n"
+                         "  2  bad input, or a result file that cannot be written") != std::string::npos);
 }
 
 #include "costate/problem.hpp"

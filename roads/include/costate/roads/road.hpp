@@ -117,6 +117,13 @@ struct RoadTableOptions {
   OutOfRange out_of_range = OutOfRange::kError;
 };
 
+// The most samples a road may have (2 million: 2000 km at 1 m). A longer road, or one whose
+// length is not finite, is refused before its samples are allocated (CheckRoadSampleCount).
+constexpr double kMaxRoadSamples = 2e6;
+// Throws InputError "<who>: the road is L m long: ... samples at step h, more than ..." when
+// length / step exceeds kMaxRoadSamples or is not finite.
+void CheckRoadSampleCount(double length, double step, const std::string& who);
+
 class Road {
  public:
   // Samples at non-decreasing s starting at 0 (two equal s: a jump); `breakpoints` are the s of
