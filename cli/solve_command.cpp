@@ -70,7 +70,6 @@ void DisarmTimeLimit() {
   setitimer(ITIMER_REAL, &off, nullptr);
 }
 
-
 // Writes to two streams (the terminal and the iteration log).
 class TeeBuffer : public std::streambuf {
  public:

@@ -384,7 +384,9 @@ void LagrangeEquations(const Reader& reader, Ocp& ocp, const YAML::Node& lag, co
 
 }  // namespace
 
-Ocp ParseModel(const std::string& path) {
+namespace {
+
+Ocp ParseModelSections(const std::string& path) {
   Ocp ocp;
   ocp.file = path;
   ocp.z = GiNaC::realsymbol("z");
@@ -1105,6 +1107,16 @@ Ocp ParseModel(const std::string& path) {
   for (int j = 0; j < ocp.r(); ++j)
     ocp.boundary_names.push_back((ocp.param_switch[j] >= 0 ? "switchable " : "transversality ") + ocp.param_names[j]);
   return ocp;
+}
+
+}  // namespace
+
+Ocp ParseModel(const std::string& path) {
+  try {
+    return ParseModelSections(path);
+  } catch (const YAML::Exception& e) {  // a node of another kind than the reader expects (a key that is a list, ...)
+    throw ModelError(path, e.mark.is_null() ? 0 : e.mark.line + 1, e.mark.column + 1, "unexpected YAML structure: " + e.msg);
+  }
 }
 
 }  // namespace costate::symbolic

@@ -52,7 +52,9 @@ struct SettingsReader {
 
 }  // namespace
 
-ModelSettings ReadSettings(const std::string& model_path) {
+namespace {
+
+ModelSettings ReadSettingsSections(const std::string& model_path) {
   SettingsReader r{model_path};
   YAML::Node root;
   {
@@ -114,7 +116,10 @@ ModelSettings ReadSettings(const std::string& model_path) {
           if (!v["from"] || !v["to"]) r.Fail(v, "a blend is [start, end] or {from:, to:, geometric:}");
           b.start = r.Number(v["from"], "from");
           b.end = r.Number(v["to"], "to");
-          b.geometric = v["geometric"] && v["geometric"].as<bool>();
+          bool geometric = false;
+          if (v["geometric"] && !(v["geometric"].IsScalar() && YAML::convert<bool>::decode(v["geometric"], geometric)))
+            r.Fail(v["geometric"], "'geometric' must be true or false");
+          b.geometric = geometric;
           if (b.geometric && !(b.start > 0 && b.end > 0)) r.Fail(v, "a geometric blend needs positive values");
         } else {
           r.Fail(v, "a blend is [start, end] or {from:, to:, geometric:}");
@@ -139,6 +144,16 @@ ModelSettings ReadSettings(const std::string& model_path) {
     }
   }
   return s;
+}
+
+}  // namespace
+
+ModelSettings ReadSettings(const std::string& model_path) {
+  try {
+    return ReadSettingsSections(model_path);
+  } catch (const YAML::Exception& e) {  // a node of another kind than the reader expects
+    throw ModelError(model_path, e.mark.is_null() ? 0 : e.mark.line + 1, e.mark.column + 1, "unexpected YAML structure: " + e.msg);
+  }
 }
 
 }  // namespace costate::symbolic

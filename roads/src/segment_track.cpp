@@ -278,7 +278,9 @@ const char* ToString(SegmentKind kind) {
   return "?";
 }
 
-SegmentTrack ParseSegmentTrack(const std::string& yaml_text, const std::string& origin) {
+namespace {
+
+SegmentTrack ParseSegmentTrackSections(const std::string& yaml_text, const std::string& origin) {
   const Context c{origin};
   YAML::Node root;
   try {
@@ -432,6 +434,17 @@ SegmentTrack ParseSegmentTrack(const std::string& yaml_text, const std::string& 
   }
   for (const Spec& sp : specs) track.segments.push_back(sp.seg);
   return track;
+}
+
+}  // namespace
+
+SegmentTrack ParseSegmentTrack(const std::string& yaml_text, const std::string& origin) {
+  try {
+    return ParseSegmentTrackSections(yaml_text, origin);
+  } catch (const YAML::Exception& e) {  // a node of another kind than the reader expects
+    throw InputError(origin + (e.mark.is_null() ? std::string() : ":" + std::to_string(e.mark.line + 1)) +
+                     ": unexpected YAML structure: " + e.msg);
+  }
 }
 
 SegmentTrack ReadSegmentTrack(const std::string& path) {

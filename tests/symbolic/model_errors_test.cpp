@@ -81,6 +81,16 @@ TEST_CASE("error: the file is not a mapping of sections", "[symbolic]") {
   CHECK_SETTINGS_ERROR("just a scalar\n", "1:1: error: a model file must be a YAML mapping of sections (name:, states:, ...)");
 }
 
+TEST_CASE("error: YAML nodes of another kind than expected (found by fuzzing)", "[symbolic]") {
+  CHECK_SETTINGS_ERROR(kHead + kOde + kCost + "continuation:\n  - blend: {u_weight: {from: 1, to: 2, geometric: urue}}\n",
+                       "8:51: error: 'geometric' must be true or false");
+  // A key that is a list: yaml-cpp's conversion error becomes a model error at its position.
+  TempDir dir;
+  std::string path;
+  const std::string got = ModelErrorOf(dir, kHead + kOde + kCost + "? [a, b]\n: 1\n", &path);
+  CHECK_THAT(got, Catch::StartsWith(path + ":") && Catch::Contains(": error: "));
+}
+
 TEST_CASE("error: binary bytes are not a model file", "[symbolic]") {
   const std::string binary = std::string("name: m\nab\x01\x02") + std::string(1, '\0') + "\xff\xfe";  // NUL: offset 12
   const std::string message = "2:5: error: the model file is not text (a NUL byte at offset 12): a model file is YAML, see docs/model-format.md";
