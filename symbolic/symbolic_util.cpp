@@ -9,6 +9,20 @@
 #include "costate/abi.h"
 #include "costate/symbolic/generator.hpp"
 
+// A sanitizer build (COSTATE_SANITIZE): CLN and GiNaC keep static tables for the life of the
+// process, which LeakSanitizer would report at the exit of every program that links them. Every
+// such program links this file (the model hash, the errors), so the suppression lives here.
+#if defined(__SANITIZE_ADDRESS__)
+#define COSTATE_ADDRESS_SANITIZER 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define COSTATE_ADDRESS_SANITIZER 1
+#endif
+#endif
+#ifdef COSTATE_ADDRESS_SANITIZER
+extern "C" const char* __lsan_default_suppressions() { return "leak:libcln.so\nleak:libginac.so\n"; }
+#endif
+
 namespace costate::symbolic {
 
 namespace {
