@@ -192,9 +192,11 @@ inline std::string ModelFileFromSummary(const Json& summary, const std::filesyst
       throw InputError(summary_path.string() + ": no model.file (give the model with --model FILE)");
     model_file = file->string;
   }
-  if (!std::filesystem::exists(model_file))
+  std::error_code ec;  // a name the system refuses (too long, ...) is reported like a missing file
+  if (!std::filesystem::exists(model_file, ec))
     throw InputError("model file " + model_file + " (from " + (explicit_model.empty() ? summary_path.string() : "--model") +
-                     ") does not exist; run from the directory of the solve or give --model FILE");
+                     ") does not exist" + (ec ? " (" + ec.message() + ")" : std::string()) +
+                     "; run from the directory of the solve or give --model FILE");
   return model_file;
 }
 

@@ -21,6 +21,8 @@
 #endif
 #ifdef COSTATE_ADDRESS_SANITIZER
 extern "C" const char* __lsan_default_suppressions() { return "leak:libcln.so\nleak:libginac.so\n"; }
+// Without the table of used suppressions at exit, which would change every command's output.
+extern "C" const char* __lsan_default_options() { return "print_suppressions=0"; }
 #endif
 
 namespace costate::symbolic {

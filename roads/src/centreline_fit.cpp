@@ -49,6 +49,9 @@ std::string Lower(std::string s) {
   return s;
 }
 
+// FitCentreline: the largest chord between consecutive points, in median chords.
+constexpr double kMaxChordRatio = 100.0;
+
 std::string Num(double v, int digits = 6) {
   std::ostringstream o;
   o.precision(digits);
@@ -382,6 +385,22 @@ Road FitCentreline(const CentrelineData& data, const CentrelineFitOptions& optio
       throw InputError(who + ": points " + std::to_string(i) + " and " + std::to_string(j) + " coincide");
     if (i + 1 < n) t[i + 1] = t[i] + chord;
     polygon += chord;
+  }
+  // A point far off the others (a typo in a coordinate) makes two chords hundreds of times the
+  // spacing: refused with its line instead of fitted into a road thousands of kilometres long.
+  {
+    std::vector<double> chords(n);
+    for (int i = 0; i < n; ++i) chords[i] = std::hypot(px[(i + 1) % n] - px[i], py[(i + 1) % n] - py[i]);
+    std::vector<double> sorted = chords;
+    std::nth_element(sorted.begin(), sorted.begin() + n / 2, sorted.end());
+    const double median = sorted[n / 2];
+    for (int i = 0; i < n; ++i)
+      if (chords[i] > kMaxChordRatio * median) {
+        const int j = (i + 1) % n;
+        throw InputError(who + ": points " + std::to_string(i + 1) + " and " + std::to_string(j + 1) + " (counting from 1) are " +
+                         Num(chords[i]) + " m apart, " +
+                         Num(chords[i] / median) + " times the median spacing " + Num(median) + " m (a point far off the others?)");
+      }
   }
   double period = polygon;
   const double spacing = polygon / n;

@@ -10,9 +10,18 @@ add_library(costate_fuzz_fixture MODULE ${PROJECT_SOURCE_DIR}/tests/plugin/fixtu
 target_link_libraries(costate_fuzz_fixture PRIVATE costate::abi m)
 set_target_properties(costate_fuzz_fixture PROPERTIES PREFIX "" C_VISIBILITY_PRESET hidden C_STANDARD 99)
 
+# Each harness links only the library of its reader: GiNaC (through costate::symbolic) keeps static
+# tables that a sanitizer build must suppress, which only costate::symbolic's programs do.
+set(fuzz_library_model_file costate::symbolic)
+set(fuzz_library_data_table costate::plugin)
+set(fuzz_library_centreline_csv costate::roads)
+set(fuzz_library_segment_track costate::roads)
+set(fuzz_library_solution_csv costate::plugin)
+set(fuzz_library_summary_json costate::plugin)
+
 function(costate_fuzz_target target harness)
   target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/cli)
-  target_link_libraries(${target} PRIVATE costate::symbolic costate::roads costate::plugin)
+  target_link_libraries(${target} PRIVATE ${fuzz_library_${harness}})
   target_compile_definitions(${target} PRIVATE COSTATE_FUZZ_FIXTURE="$<TARGET_FILE:costate_fuzz_fixture>")
   add_dependencies(${target} costate_fuzz_fixture)
 endfunction()

@@ -172,7 +172,7 @@ TEST_CASE("constraint Jacobian and objective gradient and exact Hessian against 
         if (r != c) hdense[static_cast<size_t>(r) * nv + c] += hv[e];
       }
       double herr = 0.0, hscale = 1.0;
-      int worst = -1;
+      int worst = 0;  // the first entry when every entry agrees exactly
       for (size_t e = 0; e < hdense.size(); ++e) {
         hscale = std::max(hscale, std::fabs(hfd[e]));
         if (std::fabs(hdense[e] - hfd[e]) > herr) {

@@ -231,9 +231,10 @@ TEST_CASE("centre-line CSV errors name the file and line", "[roads]") {
   CHECK(swapped.points[0].width_left == 7);
   CHECK(swapped.points[0].width_right == 3);
   CHECK(costate::ReadCentrelineCsv(WriteTemp("good.csv", header + good)).points.size() == 5);
-  // One point a million kilometres off (found by fuzzing: the fit then allocated 1e9 samples): the
-  // road's length is refused before its samples are allocated.
-  const std::string outlier = header + "0,0,5,5\n100,0,5,5\n100,100,5,5\n50,150,5,5\n-1e9,100,5,5\n";
+  // One point far off the others (found by fuzzing: the fit then allocated a sample per metre of a
+  // 1e9 m road, or took seconds for a 1600 km one): refused with the two points and the spacing.
+  const std::string outlier = header + "0,0,5,5\n100,0,5,5\n100,100,5,5\n50,150,5,5\n0,100,5,5\n-1e6,50,5,5\n";
   CHECK_THROWS_WITH(costate::LoadCentrelineCsv(WriteTemp("outlier.csv", outlier)),
-                    Catch::Contains("outlier.csv: the road is") && Catch::Contains("more than the 2e+06 allowed (a point far off the others?)"));
+                    Catch::Contains("outlier.csv: points 5 and 6 (counting from 1) are 1e+06 m apart") &&
+                        Catch::Contains("times the median spacing") && Catch::Contains("(a point far off the others?)"));
 }
