@@ -58,6 +58,15 @@ std::string Slurp(const fs::path& p) {
 
 std::string Out(const std::string& name) { return (fs::path(COSTATE_TEST_TMP_DIR) / name).string(); }
 
+// The point-mass lap of the embedded circuit (long enough to be stopped): the model file and its
+// road's data tables, exported into `work`/ring.
+std::string PointMassLap(const std::string& work) {
+  fs::remove_all(work);
+  REQUIRE(Costate("track export embedded:costate_ring -o " + work + "/ring").code == 0);
+  return std::string(COSTATE_EXAMPLES_DIR) + "/laps/point_mass_ring.yaml --data kappa=" + work + "/ring/kappa.csv --data wL=" +
+         work + "/ring/wL.csv --data wR=" + work + "/ring/wR.csv";
+}
+
 }  // namespace
 
 TEST_CASE("solve: converged run writes solution, midpoints, summary and log (exit 0)", "[cli]") {
@@ -170,13 +179,10 @@ TEST_CASE("solve: SIGTERM during a solve writes the last iterate with status int
   // A lap of the point mass on the embedded circuit: long enough to be interrupted. The plugin is
   // built first, and the signal is sent once iterations.log shows Newton iterations.
   const std::string work = Out("interrupted");
-  fs::remove_all(work);
-  REQUIRE(Costate("track export embedded:costate_ring -o " + work + "/ring").code == 0);
-  const std::string model = std::string(COSTATE_EXAMPLES_DIR) + "/laps/point_mass_ring.yaml";
-  REQUIRE(Costate("build " + model).code == 0);
-  const std::string data = " --data kappa=" + work + "/ring/kappa.csv --data wL=" + work + "/ring/wL.csv --data wR=" + work + "/ring/wR.csv";
+  const std::string lap = PointMassLap(work);
+  REQUIRE(Costate("build " + std::string(COSTATE_EXAMPLES_DIR) + "/laps/point_mass_ring.yaml").code == 0);
   const std::string out = work + "/solve";
-  const std::string script = "'" + std::string(COSTATE_EXE) + "' solve " + model + data + " --mesh 1500 -o " + out +
+  const std::string script = "'" + std::string(COSTATE_EXE) + "' solve " + lap + " --mesh 1500 -o " + out +
                              " --quiet & pid=$!; for i in $(seq 600); do grep -q '^ *3 ' " + out +
                              "/iterations.log 2>/dev/null && break; sleep 0.1; done; kill -TERM $pid; wait $pid; echo exit=$?";
   std::ofstream(work + "/interrupt.sh") << script << "\n";
@@ -213,11 +219,7 @@ TEST_CASE("solve: a mesh the machine cannot hold is refused before allocating, w
 
 TEST_CASE("solve --time-limit ends a long solve cleanly with its last iterate (exit 1)", "[cli]") {
   const std::string work = Out("time_limit");
-  fs::remove_all(work);
-  REQUIRE(Costate("track export embedded:costate_ring -o " + work + "/ring").code == 0);
-  const std::string model = std::string(COSTATE_EXAMPLES_DIR) + "/laps/point_mass_ring.yaml";
-  const std::string data = " --data kappa=" + work + "/ring/kappa.csv --data wL=" + work + "/ring/wL.csv --data wR=" + work + "/ring/wR.csv";
-  Run run = Costate("solve " + model + data + " --mesh 1500 --time-limit 2 -o " + work + "/solve --quiet");
+  Run run = Costate("solve " + PointMassLap(work) + " --mesh 1500 --time-limit 2 -o " + work + "/solve --quiet");
   INFO(run.output);
   CHECK(run.code == 1);
   CHECK(run.output.find("costate solve: time limit reached: the time limit of 2 s was reached after") != std::string::npos);
