@@ -36,14 +36,14 @@
 # its downforce (0.45 + 0.75 kg/m), drive-force (7 kN) and brake-force (20 kN) limits, rolling
 # resistance and v <= 70 m/s (the top speed here is (P/cD)^(1/3) = 67.4 m/s anyway).
 #
-# The domain is the road's length, written here as a number (the toolkit has no way to take it from
-# the data or from the track): costate track export examples/tracks/costate_ring.yaml prints
-# "model domain: [0, 3625.5262348686997]". The exported tables end exactly there; a domain even
-# 1e-9 m longer is refused.
+# The domain is the road's length L, a constant, so the same file solves any track with --set L=...:
+# costate track export examples/tracks/costate_ring.yaml prints "model domain: [0, 3625.5262348686997]".
+# The exported tables end exactly there; a domain even 1e-9 m longer is refused.
 name: point_mass_ring
 independent: s
-domain: [0, 3625.5262348686997]
+domain: [0, L]
 constants:
+  L: 3625.5262348686997   # m, the length of costate_ring
   m: 1200              # kg, TUMFTM racecar.ini
   P: 230000            # W, engine power, TUMFTM racecar.ini
   cD: 0.75             # kg/m, drag rho cw A / 2, TUMFTM racecar.ini
@@ -91,18 +91,26 @@ guess:
   states: {V: V_ref}                      # the naive start: centre line, constant speed, zero costates
 mesh: {intervals: 500}                    # tests and quick runs; the full lap: --mesh 3000
 # From the naive start to the lap, with nothing that depends on the track (the same phases solve the
-# periodic lap and every parameter variation of tests/laps):
+# periodic lap, every parameter variation of tests/laps and the nine circuits of ../shared/tracks):
 #  1. at s = 0 the problem is to follow the centre line at V_ref (the naive start is its solution
 #     but for the dynamics); the lap-time weight rises to 1 while the tracking weight falls
-#     geometrically to 1e-6; loose penalties (tolerances 0.1) throughout;
-#  2. the tracking term goes, the penalties tighten to their final tolerances;
-#  3. the rate barriers sharpen (epsilon 1e-2 -> 1e-3).
+#     geometrically to 1e-6. The penalties are loose (tolerances 1: the friction circle may be
+#     exceeded by 40 % before its penalty reaches epsilon, the road edge by 1 m), so these solves,
+#     which move the line by metres and the speed by tens of m/s, meet few kinks of a penalty
+#     switching on or off;
+#  2. the tracking term goes, the penalties tighten to their final tolerances (geometrically, 1 to
+#     1e-2: the constraints become active where the lap needs them);
+#  3. the rate barriers sharpen (epsilon 1e-2 -> 1e-3) in one solve.
+# The tolerances of phase 1 decide the cost (examples/laps/README.md, "Continuation"): 0.1, as in
+# earlier versions, takes 1129 Newton iterations at 3000 intervals, 994 of them in phase 1; 1 takes
+# 358; 10 takes 265 on this circuit but fails on four of the nine circuits.
 # A constant keeps its value from phase to phase; the file's values are the final ones, so phase 1
 # states the loose values it starts from.
 continuation:
   - name: leave the centre line
-    blend: {w_time: [0, 1], w_track: [1e-2, 1e-6], friction_tolerance: [0.1, 0.1], engine_tolerance: [0.1, 0.1], road_tolerance: [0.1, 0.1], jx_epsilon: [1e-2, 1e-2], jy_epsilon: [1e-2, 1e-2]}
+    blend: {w_time: [0, 1], w_track: [1e-2, 1e-6], friction_tolerance: [1, 1], engine_tolerance: [1, 1], road_tolerance: [1, 1], jx_epsilon: [1e-2, 1e-2], jy_epsilon: [1e-2, 1e-2]}
   - name: tighten the penalties
-    blend: {w_track: [1e-6, 0], friction_tolerance: [0.1, 1e-2], engine_tolerance: [0.1, 1e-2], road_tolerance: [0.1, 0.01]}
+    blend: {w_track: [1e-6, 0], friction_tolerance: [1, 1e-2], engine_tolerance: [1, 1e-2], road_tolerance: [1, 0.01]}
   - name: sharpen the force rates
+    step: 1
     blend: {jx_epsilon: [1e-2, 1e-3], jy_epsilon: [1e-2, 1e-3]}

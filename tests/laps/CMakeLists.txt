@@ -17,13 +17,21 @@ set(laps_cli --costate $<TARGET_FILE:costate>)
 add_test(NAME laps_export COMMAND ${COSTATE_LAPS_PYTHON} ${laps_driver} export ${laps_work} ${laps_cli})
 set_tests_properties(laps_export PROPERTIES FIXTURES_SETUP laps_ring LABELS laps)
 
-add_test(NAME laps_qss_open COMMAND ${COSTATE_LAPS_PYTHON} ${laps_driver} qss ${laps_work} point_mass_ring --mesh 3000 ${laps_cli})
-add_test(NAME laps_qss_cyclic COMMAND ${COSTATE_LAPS_PYTHON} ${laps_driver} qss ${laps_work} point_mass_ring_cyclic --mesh 3000 ${laps_cli})
+# The budgets: 358 and 310 Newton iterations measured (examples/laps/README.md), 10 % spare and more.
+add_test(NAME laps_qss_open COMMAND ${COSTATE_LAPS_PYTHON} ${laps_driver} qss ${laps_work} point_mass_ring --mesh 3000 --budget 400 ${laps_cli})
+add_test(NAME laps_qss_cyclic COMMAND ${COSTATE_LAPS_PYTHON} ${laps_driver} qss ${laps_work} point_mass_ring_cyclic --mesh 3000 --budget 400 ${laps_cli})
+# The point mass on the nine circuits of ../shared/tracks/tumftm (skipped without ../shared), open
+# and periodic at 1000 intervals, each in at most 400 iterations (270 to 334 measured for the open laps).
+add_test(NAME laps_circuits COMMAND ${COSTATE_LAPS_PYTHON} ${laps_driver} circuits ${laps_work} point_mass_ring
+  --tracks ${PROJECT_SOURCE_DIR}/../shared/tracks/tumftm --mesh 1000 --budget 400 ${laps_cli})
+set_tests_properties(laps_circuits PROPERTIES LABELS "laps;slow" SKIP_RETURN_CODE 77 TIMEOUT 1800)
 add_test(NAME laps_ordering COMMAND ${COSTATE_LAPS_PYTHON} ${laps_driver} ordering ${laps_work} point_mass_ring --mesh 500 ${laps_cli})
 add_test(NAME laps_sensitivity COMMAND ${COSTATE_LAPS_PYTHON} ${laps_driver} sensitivity ${laps_work} point_mass_ring --mesh 500 ${laps_cli})
 add_test(NAME laps_direct_cyclic COMMAND ${COSTATE_LAPS_PYTHON} ${laps_driver} direct ${laps_work} point_mass_ring_cyclic --mesh 500 ${laps_cli})
-set_tests_properties(laps_qss_open laps_qss_cyclic laps_ordering laps_sensitivity laps_direct_cyclic PROPERTIES
-  FIXTURES_REQUIRED laps_ring LABELS laps TIMEOUT 900)
+set_tests_properties(laps_sensitivity laps_direct_cyclic PROPERTIES FIXTURES_REQUIRED laps_ring LABELS laps TIMEOUT 900)
+# Label slow: left out of the default scripts/test (scripts/test --all and CI run them).
+set_tests_properties(laps_qss_open laps_qss_cyclic laps_ordering PROPERTIES
+  FIXTURES_REQUIRED laps_ring LABELS "laps;slow" TIMEOUT 900)
 add_test(NAME laps_models_agree COMMAND ${COSTATE_LAPS_PYTHON} ${laps_driver} agree ${laps_work})
 set_tests_properties(laps_models_agree PROPERTIES LABELS laps)
 
@@ -35,7 +43,7 @@ set_tests_properties(laps_models_agree PROPERTIES LABELS laps)
 # 1000, 2000 intervals); plots and u_curve.json in work/u_curve.
 add_test(NAME motorcycle_u_curve COMMAND ${COSTATE_LAPS_PYTHON} ${PROJECT_SOURCE_DIR}/examples/motorcycle/u_curve_cases.py
   ${laps_work}/u_curve --check ${laps_cli})
-set_tests_properties(motorcycle_u_curve PROPERTIES LABELS laps TIMEOUT 600)
+set_tests_properties(motorcycle_u_curve PROPERTIES LABELS "laps;slow" TIMEOUT 600)
 
 # The single-track car and the motorcycle on the embedded circuit (examples/car/, examples/motorcycle/):
 # the open lap from the naive start through the model's continuation, then the periodic lap from it,
@@ -44,4 +52,4 @@ set_tests_properties(motorcycle_u_curve PROPERTIES LABELS laps TIMEOUT 600)
 add_test(NAME laps_car COMMAND ${COSTATE_LAPS_PYTHON} ${laps_driver} vehicle ${laps_work} car/ring --mesh 1500
   --faster mu=1.05 P=253000 --point-mass ${laps_cli})
 add_test(NAME laps_motorcycle COMMAND ${COSTATE_LAPS_PYTHON} ${laps_driver} vehicle ${laps_work} motorcycle/ring --mesh 1500 ${laps_cli})
-set_tests_properties(laps_car laps_motorcycle PROPERTIES FIXTURES_REQUIRED laps_ring LABELS laps TIMEOUT 1800)
+set_tests_properties(laps_car laps_motorcycle PROPERTIES FIXTURES_REQUIRED laps_ring LABELS "laps;slow" TIMEOUT 1800)

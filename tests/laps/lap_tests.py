@@ -3,7 +3,13 @@
 
   lap_tests.py export   WORK                      costate track export of costate_ring into WORK/ring
   lap_tests.py agree    WORK                      the open and the periodic lap files (point mass, motorcycle, car), the U-curve and the ring motorcycle, are one model each
-  lap_tests.py qss      WORK MODEL [--mesh N]      solve from the naive start, then qss_check.py (1 %)
+  lap_tests.py qss      WORK MODEL [--mesh N] [--budget K]
+                                                  solve from the naive start (in at most K Newton iterations),
+                                                  then qss_check.py (1 %)
+  lap_tests.py circuits WORK MODEL --tracks DIR [--mesh N] [--budget K]
+                                                  the open lap and the periodic lap (MODEL_cyclic) of every
+                                                  centre-line CSV in DIR, from the naive start, each in at most
+                                                  K iterations; exit 77 (skipped) when DIR is absent
   lap_tests.py ordering WORK MODEL [--mesh N]      more grip / more power never slower, heavier / more drag never faster
   lap_tests.py sensitivity WORK MODEL [--mesh N]   summary.json's dJ/dc against central differences (1e-3)
   lap_tests.py direct   WORK MODEL [--mesh N]      costate verify --direct (Ipopt on the solve's mesh) passes
@@ -11,8 +17,8 @@
                                                   open lap from the naive start, periodic lap from it (1e-10),
                                                   the changes faster, not faster than the point mass
 
-Options: --costate PATH (the CLI), --solver NAME (default kinsol: see examples/laps/README.md for
-why not the default newton). Every solve's output goes to WORK/<test>/<case>.
+Options: --costate PATH (the CLI), --solver NAME (default newton, the default backend; examples/laps/README.md
+has the figures of kinsol). Every solve's output goes to WORK/<test>/<case>.
 """
 import argparse
 import json
@@ -113,6 +119,9 @@ def cmd_qss(args):
     s = lap.solve(out)
     print('%s: converged, %d iterations, objective %.6f, lap time %.4f s, %.1f s wall' %
           (args.model, s['total_iterations'], s['objective']['total'], lap_time(out, lap.ring), s['wall']))
+    if args.budget and s['total_iterations'] > args.budget:
+        print('FAIL: %d Newton iterations, budget %d' % (s['total_iterations'], args.budget))
+        return 1
     cmd = ['/usr/bin/python3' if os.path.exists('/usr/bin/python3') else sys.executable,
            os.path.join(HERE, 'qss_check.py'), out, '--kappa', os.path.join(lap.ring, 'kappa.csv'),
            '--json', os.path.join(out, 'qss.json')]
@@ -147,6 +156,40 @@ def cmd_ordering(args):
     return 1 if failures else 0
 
 
+def cmd_circuits(args):
+    """Every circuit of --tracks with the same model files and nothing set per track but its data and L."""
+    if not args.tracks or not os.path.isdir(args.tracks):
+        print('skipped: no track folder %s (../shared is not part of a clone)' % args.tracks)
+        return 77
+    tracks = sorted(f for f in os.listdir(args.tracks) if f.endswith('.csv'))
+    failures = []
+    for name in tracks:
+        road = os.path.join(args.work, 'circuits', name[:-4])
+        rc, text, _ = run([args.costate, 'track', 'export', os.path.join(args.tracks, name), '-o', road, '--force'])
+        length = next((line.split('[0, ')[1].rstrip(']') for line in text.splitlines() if line.startswith('model domain:')), None)
+        if rc != 0 or length is None:
+            print(text)
+            failures.append(name + ' (export)')
+            continue
+        lap = Lap(args)
+        lap.ring = road
+        for model in (args.model, args.model + '_cyclic'):
+            out = os.path.join(road, model)
+            s = lap.solve(out, ['--set', 'L=' + length], model=model, may_fail=True)
+            if s is None:
+                print('%-16s %-24s FAIL: not converged (%s/summary.json)' % (name[:-4], model, out))
+                failures.append(name + ' ' + model)
+                continue
+            over = args.budget and s['total_iterations'] > args.budget
+            print('%-16s %-24s lap time %9.4f s  %4d iterations%s  %.1f s' %
+                  (name[:-4], model, lap_time(out, road), s['total_iterations'],
+                   '  FAIL: budget %d' % args.budget if over else '', s['wall']))
+            if over:
+                failures.append(name + ' ' + model)
+    print('%d passed, %d failed' % (2 * len(tracks) - len(failures), len(failures)))
+    return 1 if failures else 0
+
+
 def cmd_sensitivity(args):
     lap = Lap(args)
     root = os.path.join(args.work, 'sensitivity', args.model)
@@ -161,9 +204,11 @@ def cmd_sensitivity(args):
         J = []
         for sign in (+1, -1):
             out = os.path.join(root, '%s_%s' % (name, 'plus' if sign > 0 else 'minus'))
-            # warm start from the base solution at the perturbed value: the same optimum, moved a little
+            # warm start from the base solution at the perturbed value: the same optimum, moved a little.
+            # KINSOL (a line search on |F|): from there the default Newton may stall, its damping held
+            # down by the exterior penalties switching at a few nodes (examples/laps/README.md, "Solver").
             r = lap.solve(out, ['--guess', os.path.join(base, 'solution.csv'), '--no-continuation',
-                                '--set', '%s=%.17g' % (name, c + sign * h)])
+                                '--set', '%s=%.17g' % (name, c + sign * h)], solver='kinsol')
             J.append(r['objective']['total'])
         fd = (J[0] - J[1]) / (2 * h)
         rel = abs(sens[name] - fd) / max(abs(fd), 1e-300)
@@ -246,7 +291,7 @@ def cmd_vehicle(args):
         if not d < 0:
             failures.append(change + ' is not faster')
     if args.point_mass:
-        pm = lap.solve(os.path.join(root, 'point_mass_cyclic'), model='point_mass_ring_cyclic', solver='kinsol')
+        pm = lap.solve(os.path.join(root, 'point_mass_cyclic'), model='point_mass_ring_cyclic')
         d = lap_seconds(periodic) - lap_seconds(pm)
         print('point mass periodic lap (same car data, friction circle): %.4f s; the vehicle is %+.4f s slower: %s' %
               (lap_seconds(pm), d, 'ok' if d >= 0 else 'FASTER THAN THE POINT MASS'))
@@ -260,20 +305,22 @@ def cmd_vehicle(args):
 
 def main():
     ap = argparse.ArgumentParser()
-    ap.add_argument('command', choices=['export', 'agree', 'qss', 'ordering', 'sensitivity', 'direct', 'vehicle'])
+    ap.add_argument('command', choices=['export', 'agree', 'qss', 'circuits', 'ordering', 'sensitivity', 'direct', 'vehicle'])
     ap.add_argument('work')
     ap.add_argument('model', nargs='?', default='point_mass_ring')
     ap.add_argument('--costate', default=os.path.join(ROOT, 'build', 'cli', 'costate'))
-    ap.add_argument('--solver', default='kinsol')
+    ap.add_argument('--solver', default='newton')
     ap.add_argument('--mesh', type=int, default=500)
     ap.add_argument('--step', type=float, default=1e-3, help='relative step of the central differences')
     ap.add_argument('--tol', type=float, default=1e-3)
     ap.add_argument('--constants', nargs='+', default=['m', 'P', 'mu'])
     ap.add_argument('--faster', nargs='*', default=[], help='vehicle: NAME=VALUE changes that make the open lap faster')
+    ap.add_argument('--budget', type=int, default=0, help='qss, circuits: most Newton iterations a lap may take (0: no limit)')
+    ap.add_argument('--tracks', help='circuits: a folder of centre-line CSVs')
     ap.add_argument('--point-mass', action='store_true', help='vehicle: not faster than the point mass')
     args = ap.parse_args()
     os.makedirs(args.work, exist_ok=True)
-    return {'export': cmd_export, 'agree': cmd_agree, 'qss': cmd_qss, 'ordering': cmd_ordering, 'sensitivity': cmd_sensitivity, 'direct': cmd_direct, 'vehicle': cmd_vehicle}[args.command](args)
+    return {'export': cmd_export, 'agree': cmd_agree, 'qss': cmd_qss, 'circuits': cmd_circuits, 'ordering': cmd_ordering, 'sensitivity': cmd_sensitivity, 'direct': cmd_direct, 'vehicle': cmd_vehicle}[args.command](args)
 
 
 if __name__ == '__main__':

@@ -519,7 +519,7 @@ TEST_CASE("every example model: sparse Jacobian blocks against finite difference
 }
 
 TEST_CASE("Jacobians of a model with data functions, der() of expressions and regularised functions",
-          "[symbolic][slow]") {
+          "[symbolic]") {
   static TempDir dir;  // the plugin is cached by content; keep the file for the whole run
   const std::string path = dir.Write("data_chain.yaml", R"(name: data_chain
 independent: s
@@ -641,7 +641,7 @@ TEST_CASE("the Makefile header names the hash too", "[symbolic]") {
   CHECK(text.substr(0, 400).find(ModelHash(model)) != std::string::npos);
 }
 
-TEST_CASE("constants are run-time inputs: changing one changes the results without regenerating", "[symbolic][slow]") {
+TEST_CASE("constants are run-time inputs: changing one changes the results without regenerating", "[symbolic]") {
   {
     const Built& b = BuildOnce(ExamplePath("lqr_scalar.yaml"));
     LoadedPlugin plugin(b.path);
@@ -733,7 +733,7 @@ TEST_CASE("constants are run-time inputs: changing one changes the results witho
   }
 }
 
-TEST_CASE("plugin cache: a second build is from the cache, a changed model is rebuilt", "[symbolic][slow]") {
+TEST_CASE("plugin cache: a second build is from the cache, a changed model is rebuilt", "[symbolic]") {
   TempDir work, cache;
   const std::string model = work.Write("dadebo_copy.yaml", ReadFile(ExamplePath("dadebo.yaml")));
   BuildOptions options = TestBuildOptions(cache.path());
@@ -772,7 +772,7 @@ TEST_CASE("plugin cache: a second build is from the cache, a changed model is re
   CHECK_THROWS_AS(BuildPlugin(model, options), ModelError);
 }
 
-TEST_CASE("plugin cache: a truncated or foreign cached library is rebuilt, not loaded", "[symbolic][slow]") {
+TEST_CASE("plugin cache: a truncated or foreign cached library is rebuilt, not loaded", "[symbolic]") {
   TempDir work, cache;
   const std::string model = work.Write("dadebo_copy.yaml", ReadFile(ExamplePath("dadebo.yaml")));
   const BuildOptions options = TestBuildOptions(cache.path());
