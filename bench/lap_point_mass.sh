@@ -6,21 +6,18 @@
 # solve's time and the command's wall time (generation and compilation are cached: the first run
 # of a model file adds them, printed as 'compile').
 #
-#   bench/lap_point_mass.sh [INTERVALS] [SOLVER]      defaults 3000 kinsol
+#   bench/lap_point_mass.sh [INTERVALS] [SOLVER]      defaults 3000 newton
 #   COSTATE=path/to/costate  the CLI (default build/cli/costate)
 #   LAP_PLOTS=DIR            also draw each lap (examples/laps/plot_lap.py) to DIR/<model>.png
 #
 # When ../shared/tracks/tumftm/Catalunya.csv is there, the periodic lap of Catalunya follows with
-# the same model file and the same continuation (nothing tuned for that track): a copy of the model
-# whose domain is Catalunya's length, since a model's domain can only be a number written in it.
-#
-# SOLVER kinsol: the default newton backend does not get past the first continuation step of these
-# models (examples/laps/README.md, "Solver"); kinsol runs the same Newton systems with a line search.
+# the same model file and the same continuation (nothing tuned for that track but --set L=, its
+# length).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 costate=${COSTATE:-build/cli/costate}
 intervals=${1:-3000}
-solver=${2:-kinsol}
+solver=${2:-newton}
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
 "$costate" track export examples/tracks/costate_ring.yaml -o "$out/ring" > /dev/null
@@ -30,15 +27,13 @@ cases=(point_mass_ring point_mass_ring_cyclic)
 catalunya=../shared/tracks/tumftm/Catalunya.csv
 if [ -f "$catalunya" ]; then
   length=$("$costate" track export "$catalunya" -o "$out/catalunya" | sed -n 's/^model domain: \[0, \(.*\)\]$/\1/p')
-  sed -e "s/^domain: .*/domain: [0, $length]/" -e "s/^name: .*/name: point_mass_catalunya_cyclic/" \
-    examples/laps/point_mass_ring_cyclic.yaml > "$out/point_mass_catalunya_cyclic.yaml"
   cases+=(point_mass_catalunya_cyclic)
 fi
 for model in "${cases[@]}"; do
   file="examples/laps/$model.yaml"; tables=("${data[@]}"); kappa="$out/ring/kappa.csv"
   if [ "$model" = point_mass_catalunya_cyclic ]; then
-    file="$out/$model.yaml"; kappa="$out/catalunya/kappa.csv"
-    tables=(--data kappa="$kappa" --data wL="$out/catalunya/wL.csv" --data wR="$out/catalunya/wR.csv" --interpolation spline)
+    file=examples/laps/point_mass_ring_cyclic.yaml; kappa="$out/catalunya/kappa.csv"
+    tables=(--data kappa="$kappa" --data wL="$out/catalunya/wL.csv" --data wR="$out/catalunya/wR.csv" --set L="$length")
   fi
   start=$(date +%s.%N)
   "$costate" solve "$file" "${tables[@]}" --mesh "$intervals" --solver "$solver" \

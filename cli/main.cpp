@@ -88,8 +88,9 @@ files written by solve:
   OUTDIR/solution.csv            independent variable, states, costates lambda_<state>, controls (at nodes)
   OUTDIR/solution_midpoints.csv  controls at the mesh midpoints, where they are computed
   OUTDIR/summary.json            status, message, objective and its parts, parameters, sensitivities,
-                                 iterations per continuation step, residual, timings, solver options,
-                                 the start used, the minimum principle (smallest eigenvalue of d2H/du2)
+                                 iterations per continuation step, residual, timings, peak memory,
+                                 solver options, the start used, the minimum principle (smallest
+                                 eigenvalue of d2H/du2)
   OUTDIR/iterations.log          the iteration tables of the backend
 
 exit codes:

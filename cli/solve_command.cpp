@@ -1,6 +1,7 @@
 // `costate solve`: model file -> cached plugin -> discretisation -> (continuation +) a backend chosen
 // by name (newton, kinsol, ceres: adapters/registry) -> files. Also `costate solvers`.
 #include <signal.h>
+#include <sys/resource.h>
 #include <sys/time.h>
 #include <unistd.h>
 
@@ -749,6 +750,10 @@ int Solve(const std::vector<std::string>& raw_args) {
   j.BeginObject("timings_seconds").Field("setup", setup_seconds).Field("generate", build.generate_seconds)
       .Field("compile", build.compile_seconds).Field("solve", solve_seconds)
       .Field("evaluation", last.timings.evaluation).Field("solver", last.timings.solver).EndObject();
+  // Peak resident memory of this process (the compiler runs as a child and is not counted).
+  struct rusage usage {};
+  getrusage(RUSAGE_SELF, &usage);
+  j.Field("peak_memory_mb", static_cast<double>(usage.ru_maxrss) / 1024.0);
   j.EndObject();
   try {
     WriteFileAtomically((outdir / "summary.json").string(), j.str());

@@ -81,6 +81,12 @@ TEST_CASE("solve: converged run writes solution, midpoints, summary and log (exi
   std::string summary = Slurp(fs::path(Out("dadebo")) / "summary.json");
   CHECK(summary.find("\"status\": \"converged\"") != std::string::npos);
   CHECK(summary.find("\"hash\": \"") != std::string::npos);
+  // The peak memory of the solve's process: at least the size of the loaded program, below the machine's.
+  const size_t at = summary.find("\"peak_memory_mb\": ");
+  REQUIRE(at != std::string::npos);
+  const double peak_mb = std::stod(summary.substr(at + 18));
+  CHECK(peak_mb > 5.0);
+  CHECK(peak_mb < 4096.0);
 
   SECTION("an existing OUTDIR is not overwritten without --force (exit 2), and is with it") {
     Run again = Costate("solve " + Example("dadebo") + " -o " + Out("dadebo") + " --quiet");
