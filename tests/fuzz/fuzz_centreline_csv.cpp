@@ -7,7 +7,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string path = costate_fuzz::WriteInput(data, size, ".csv");
   try {
     costate::LoadCentrelineCsv(path);
-  } catch (const costate::InputError&) {
+  } catch (const costate::InputError& e) {
+    costate_fuzz::RequireNamesFile(e, path);
   }
   return 0;
 }

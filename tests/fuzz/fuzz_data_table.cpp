@@ -12,7 +12,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       const costate::DataTable table = costate::DataTable::FromCsv(path, options);
       double value = 0.0, slope = 0.0;
       table.Evaluate(0.5 * (table.Begin() + table.End()), &value, &slope);
-    } catch (const costate::InputError&) {
+    } catch (const costate::InputError& e) {
+      costate_fuzz::RequireNamesFile(e, path);
     }
   }
   return 0;

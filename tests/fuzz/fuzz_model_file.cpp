@@ -10,7 +10,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     costate::symbolic::ReadSettings(path);
     costate::symbolic::Ocp ocp = costate::symbolic::ParseModel(path);
     costate::symbolic::DeriveConditions(ocp);
-  } catch (const costate::symbolic::ModelError&) {
+  } catch (const costate::symbolic::ModelError& e) {
+    costate_fuzz::RequireNamesFile(e, path);
   }
   return 0;
 }

@@ -8,8 +8,14 @@
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   static const costate::Problem problem = costate::Problem::Load(COSTATE_FUZZ_FIXTURE);
   const std::string path = costate_fuzz::WriteInput(data, size, ".csv");
+  costate::Solution solution;
   try {
-    const costate::Solution solution = costate::Solution::ReadCsv(path, problem);
+    solution = costate::Solution::ReadCsv(path, problem);
+  } catch (const costate::InputError& e) {
+    costate_fuzz::RequireNamesFile(e, path);
+    return 0;
+  }
+  try {  // a solution read whole, onto another mesh
     costate::Discretisation disc(problem, costate::Mesh::Uniform(8, 0.0, 1.0));
     disc.UnknownsFrom(solution);
   } catch (const costate::InputError&) {

@@ -11,7 +11,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     costate::cli::ParametersFromSummary(summary, {"theta_f", "x_final"});
     std::string hash;
     costate::cli::ModelFileFromSummary(summary, "out/summary.json", "", &hash);
-  } catch (const costate::InputError&) {
+  } catch (const costate::InputError& e) {
+    costate_fuzz::RequireNamesFile(e, "summary.json");
   }
   return 0;
 }
