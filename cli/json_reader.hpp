@@ -75,6 +75,9 @@ class JsonParser {
       if (i_ >= s_.size()) Fail("unterminated string");
       const char c = s_[i_++];
       if (c == '"') return out;
+      // JSON strings hold no raw control characters; a NUL would also cut the text short wherever
+      // it is shown (a file name in an error message).
+      if (static_cast<unsigned char>(c) < 0x20) Fail("control character in a string (it must be escaped)");
       if (c != '\\') {
         out += c;
         continue;
@@ -91,6 +94,7 @@ class JsonParser {
           if (i_ + 4 > s_.size()) Fail("bad \\u escape");
           const unsigned code = static_cast<unsigned>(std::strtoul(s_.substr(i_, 4).c_str(), nullptr, 16));
           i_ += 4;
+          if (code == 0) Fail("\\u0000 in a string (no name or text may contain a NUL)");
           if (code < 0x80) {
             out += static_cast<char>(code);
           } else if (code < 0x800) {

@@ -84,7 +84,8 @@ void CheckRoadSampleCount(double length, double step, const std::string& who) {
 
 Road::Road(std::vector<RoadPoint> samples, bool closed, RoadInfo info, std::vector<double> breakpoints)
     : samples_(std::move(samples)), breakpoints_(std::move(breakpoints)), closed_(closed), info_(std::move(info)) {
-  const std::string who = "road '" + info_.name + "'";
+  // Named with the file it came from (a centre-line CSV's samples follow from its points).
+  const std::string who = (info_.origin.empty() ? std::string() : info_.origin + ": ") + "road '" + info_.name + "'";
   if (samples_.size() < 2) throw InputError(who + ": fewer than two samples");
   if (samples_.front().s != 0.0) throw InputError(who + ": the first sample is not at s = 0");
   for (size_t i = 1; i < samples_.size(); ++i) {

@@ -11,9 +11,10 @@ target_compile_definitions(costate_symbolic_test_support PUBLIC ${COSTATE_SYMBOL
 foreach(unit derivation jacobian model_errors)
   add_executable(${unit}_test ${unit}_test.cpp)
   target_link_libraries(${unit}_test PRIVATE costate_symbolic_test_support Catch2::Catch2WithMain)
-  # Test cases tagged [slow] get the ctest label slow too (left out of the default scripts/test).
+  # Test cases tagged [slow] get the ctest label slow instead (left out of the default scripts/test;
+  # Catch.cmake cannot give a discovered test two labels).
   catch_discover_tests(${unit}_test TEST_SPEC "~[slow]" TEST_PREFIX "symbolic.${unit}: " PROPERTIES LABELS symbolic)
-  catch_discover_tests(${unit}_test TEST_SPEC "[slow]" TEST_PREFIX "symbolic.${unit}: " PROPERTIES LABELS "symbolic;slow")
+  catch_discover_tests(${unit}_test TEST_SPEC "[slow]" TEST_PREFIX "symbolic.${unit}: " PROPERTIES LABELS slow)
 endforeach()
 
 # A tiny driver for bench/chain_generation.py: generate (and optionally build) one model file.
