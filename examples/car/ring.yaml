@@ -31,9 +31,12 @@
 #
 # Continuation (from the naive start: centre line, u = u0): with linear tyres of the formula's slope at
 # zero slip (tyre_mf = 0: Fy = D B C a) the car first tracks the centre line, then trades tracking for
-# lap time with loose penalties (the motorcycle's first phase); then the tyres become the magic formula
-# (tyre_mf 0 -> 1: the formula saturates, so from a poor start Newton meets slips past the peak where
-# dFy/da changes sign); then the penalties tighten and the rate barriers sharpen.
+# lap time with loose penalties (tolerances 1: few penalties switch on or off while the line moves,
+# examples/laps/README.md); the tolerances tighten to 0.1; then the tyres become the magic formula
+# (tyre_mf 0 -> 1: the formula saturates, so from a poor start, or with penalties loose enough to
+# let the slips pass the peak, Newton meets slips where dFy/da changes sign); then the penalties
+# tighten and the rate barriers sharpen. 625 Newton iterations at 1000 intervals, 801 with the
+# tolerances at 0.1 from the start.
 name: car_ring
 independent: s
 domain: [0, L]
@@ -107,10 +110,12 @@ guess:
 mesh: {intervals: 1500}
 continuation:   # open lap
   - name: leave the centre line   # open lap
-    blend: {tyre_mf: [0, 0], w_time: [0, 1], w_track: [1e-2, 1e-6], adherence_front_tolerance: [0.1, 0.1], adherence_rear_tolerance: [0.1, 0.1], road_tolerance: [0.1, 0.1], jdelta_epsilon: [1e-2, 1e-2], jF_epsilon: [1e-2, 1e-2]}   # open lap
+    blend: {tyre_mf: [0, 0], w_time: [0, 1], w_track: [1e-2, 1e-6], adherence_front_tolerance: [1, 1], adherence_rear_tolerance: [1, 1], engine_tolerance: [1, 1], road_tolerance: [1, 1], jdelta_epsilon: [1e-2, 1e-2], jF_epsilon: [1e-2, 1e-2]}   # open lap
+  - name: tighten to 0.1   # open lap
+    blend: {adherence_front_tolerance: [1, 0.1], adherence_rear_tolerance: [1, 0.1], engine_tolerance: [1, 0.1], road_tolerance: [1, 0.1]}   # open lap
   - name: magic-formula tyres   # open lap
     blend: {tyre_mf: [0, 1]}   # open lap
   - name: tighten the penalties   # open lap
-    blend: {w_track: [1e-6, 0], adherence_front_tolerance: [0.1, 1e-2], adherence_rear_tolerance: [0.1, 1e-2], road_tolerance: [0.1, 0.01]}   # open lap
+    blend: {w_track: [1e-6, 0], adherence_front_tolerance: [0.1, 1e-2], adherence_rear_tolerance: [0.1, 1e-2], engine_tolerance: [0.1, 1e-2], road_tolerance: [0.1, 0.01]}   # open lap
   - name: sharpen the rates   # open lap
     blend: {jdelta_epsilon: [1e-2, 1e-3], jF_epsilon: [1e-2, 1e-3]}   # open lap

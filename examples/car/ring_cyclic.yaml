@@ -38,9 +38,12 @@
 #
 # Continuation (from the naive start: centre line, u = u0): with linear tyres of the formula's slope at
 # zero slip (tyre_mf = 0: Fy = D B C a) the car first tracks the centre line, then trades tracking for
-# lap time with loose penalties (the motorcycle's first phase); then the tyres become the magic formula
-# (tyre_mf 0 -> 1: the formula saturates, so from a poor start Newton meets slips past the peak where
-# dFy/da changes sign); then the penalties tighten and the rate barriers sharpen.
+# lap time with loose penalties (tolerances 1: few penalties switch on or off while the line moves,
+# examples/laps/README.md); the tolerances tighten to 0.1; then the tyres become the magic formula
+# (tyre_mf 0 -> 1: the formula saturates, so from a poor start, or with penalties loose enough to
+# let the slips pass the peak, Newton meets slips where dFy/da changes sign); then the penalties
+# tighten and the rate barriers sharpen. 625 Newton iterations at 1000 intervals, 801 with the
+# tolerances at 0.1 from the start.
 name: car_ring_cyclic
 independent: s
 domain: [0, L]
