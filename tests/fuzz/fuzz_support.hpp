@@ -7,14 +7,13 @@
 // error that does not name its file, crashes, hangs (-timeout) and sanitizer reports.
 #pragma once
 
-#include <cstdio>
-#include <cstdlib>
-#include <exception>
-
 #include <unistd.h>
 
 #include <cstddef>
 #include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <exception>
 #include <fstream>
 #include <string>
 
