@@ -13,8 +13,8 @@
   lap_tests.py ordering WORK MODEL [--mesh N]      more grip / more power never slower, heavier / more drag never faster
   lap_tests.py sensitivity WORK MODEL [--mesh N]   summary.json's dJ/dc against central differences (1e-3)
   lap_tests.py direct   WORK MODEL [--mesh N]      costate verify --direct (Ipopt on the solve's mesh) passes
-  lap_tests.py vehicle  WORK car/ring [--mesh N] [--faster NAME=VALUE ...] [--point-mass]
-                                                  open lap from the naive start, periodic lap from it (1e-10),
+  lap_tests.py vehicle  WORK car/ring [--mesh N] [--faster NAME=VALUE ...] [--point-mass] [--budget K]
+                                                  open lap from the naive start (in at most K iterations), periodic lap from it (1e-10),
                                                   the changes faster, not faster than the point mass
 
 Options: --costate PATH (the CLI), --solver NAME (default newton, the default backend; examples/laps/README.md
@@ -256,6 +256,8 @@ def cmd_vehicle(args):
     root = os.path.join(args.work, 'vehicle', args.model.replace('/', '_'))
     failures = []
     open_lap = lap.solve(os.path.join(root, 'open'), solver='newton')
+    if args.budget and open_lap['total_iterations'] > args.budget:
+        failures.append('open lap: %d Newton iterations, budget %d' % (open_lap['total_iterations'], args.budget))
     # The periodic lap from the open one (docs/method.md section 8): the open lap restarted at its own
     # final speed (a continuation of u0), whose start is then nearly periodic; from it one Newton
     # solve, and when that fails, the cyclic file's continuation (penalties loosened, then tightened).
@@ -315,7 +317,7 @@ def main():
     ap.add_argument('--tol', type=float, default=1e-3)
     ap.add_argument('--constants', nargs='+', default=['m', 'P', 'mu'])
     ap.add_argument('--faster', nargs='*', default=[], help='vehicle: NAME=VALUE changes that make the open lap faster')
-    ap.add_argument('--budget', type=int, default=0, help='qss, circuits: most Newton iterations a lap may take (0: no limit)')
+    ap.add_argument('--budget', type=int, default=0, help='qss, circuits, vehicle: most Newton iterations a (vehicle: the open) lap may take (0: no limit)')
     ap.add_argument('--tracks', help='circuits: a folder of centre-line CSVs')
     ap.add_argument('--point-mass', action='store_true', help='vehicle: not faster than the point mass')
     args = ap.parse_args()
