@@ -7,9 +7,9 @@
 #
 #   costate track export examples/tracks/costate_ring.yaml -o ring
 #   costate solve examples/laps/point_mass_ring_cyclic.yaml --data kappa=ring/kappa.csv \
-#       --data wL=ring/wL.csv --data wR=ring/wR.csv --mesh 3000 --solver kinsol -o out/lap_cyclic
+#       --data wL=ring/wL.csv --data wR=ring/wR.csv --mesh 3000 -o out/lap_cyclic
 #
-# (examples/laps/README.md: results, the checks, and why --solver kinsol.)
+# (examples/laps/README.md: results, the checks, the solvers compared.)
 #
 # Curvilinear coordinates (docs method.md section 8): s is the arclength of the road's reference
 # line, kappa(s) its curvature (positive turning left), wL(s), wR(s) the half-widths; n is the
