@@ -144,6 +144,16 @@ TEST_CASE("verify: bad input exits 2 with a clear message", "[adapter][idas][cli
   INFO(r.output);
   CHECK(r.code == 2);
   CHECK_THAT(r.output, Catch::Contains("invalid JSON"));
+  // A raw NUL inside a string (JSON allows no raw control characters): refused at its line, in the
+  // file's name, not cut short at the NUL.
+  {
+    std::ofstream bad(dir / "summary.json", std::ios::binary);
+    bad << "{\n\"model\": {\"file\": \"ex" << '\0' << "s.yaml\"}}";
+  }
+  r = Costate("verify --shooting " + dir.string());
+  INFO(r.output);
+  CHECK(r.code == 2);
+  CHECK_THAT(r.output, Catch::Contains((dir / "summary.json").string() + ":2: invalid JSON: control character in a string (it must be escaped)"));
   // A constant the model does not have.
   std::ofstream(dir / "summary.json") << "{\"model\": {\"file\": \"" << Example("dadebo") << "\"}, \"constants\": {\"masss\": 1}}";
   r = Costate("verify --shooting " + dir.string());
