@@ -15,6 +15,9 @@
 namespace costate {
 namespace {
 
+// The longest segment accepted (m): 1000 km, beyond any road (a road of 2e6 samples is refused anyway).
+constexpr double kMaxSegmentLength = 1e6;
+
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kDeg = kPi / 180.0;
 
@@ -208,6 +211,10 @@ Spec ParseSegment(const Context& c, const YAML::Node& item, int index) {
       c.Fail(body, label + " must be a length or a map {length: M, to_curvature: K}");
     }
   }
+  // A longer segment is a typing error, and its length would overflow the integration's piece count.
+  if (spec.seg.length > kMaxSegmentLength)
+    c.Fail(body, label + " is " + Num(spec.seg.length) + " m long, more than the " + Num(kMaxSegmentLength) +
+                     " m a segment may have");
   return spec;
 }
 

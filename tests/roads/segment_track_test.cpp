@@ -244,6 +244,10 @@ TEST_CASE("segment track errors name the file and line", "[roads]") {
   CHECK_THAT(ErrorOf(head + "  - arc: {radius: 50, angle: 90, direction: up}\n"), Catch::Contains("left or right"));
   CHECK_THAT(ErrorOf(head + "  - straight: -5\n"), Catch::Contains("test.yaml:4:") && Catch::Contains("must be positive"));
   CHECK_THAT(ErrorOf(head + "  - straight: abc\n"), Catch::Contains("must be a number"));
+  // Longer than any road (a fuzzing finding: 1.2e11 m overflowed the integration's piece count).
+  CHECK_THAT(ErrorOf(head + "  - straight: 2e6\n"),
+             Catch::StartsWith("test.yaml:4: segment 2 (straight) is 2000000 m long, more than the 1000000 m a segment may have"));
+  CHECK_THAT(ErrorOf(head + "  - arc: {radius: 1e5, angle: 1000, direction: left}\n"), Catch::Contains("m long, more than the 1000000 m"));
   CHECK_THAT(ErrorOf(head + "  - clothoid: 20\n"), Catch::Contains("last clothoid of an open track"));
   CHECK_THAT(ErrorOf(head + "  - clothoid: 20\n  - clothoid: {length: 5, to_curvature: 0}\n"),
              Catch::Contains("followed by another clothoid"));
