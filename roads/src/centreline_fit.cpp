@@ -376,21 +376,19 @@ Road FitCentreline(const CentrelineData& data, const CentrelineFitOptions& optio
     wr[i] = data.points[i].width_right;
   }
   // Step 1: chord length.
-  std::vector<double> t(n, 0.0);
+  std::vector<double> t(n, 0.0), chords(n);
   double polygon = 0.0;
   for (int i = 0; i < n; ++i) {
     const int j = (i + 1) % n;
-    const double chord = std::hypot(px[j] - px[i], py[j] - py[i]);
-    if (!(chord > 0.0))
+    chords[i] = std::hypot(px[j] - px[i], py[j] - py[i]);
+    if (!(chords[i] > 0.0))
       throw InputError(who + ": points " + std::to_string(i) + " and " + std::to_string(j) + " coincide");
-    if (i + 1 < n) t[i + 1] = t[i] + chord;
-    polygon += chord;
+    if (i + 1 < n) t[i + 1] = t[i] + chords[i];
+    polygon += chords[i];
   }
   // A point far off the others (a typo in a coordinate) makes two chords hundreds of times the
   // spacing: refused with its line instead of fitted into a road thousands of kilometres long.
   {
-    std::vector<double> chords(n);
-    for (int i = 0; i < n; ++i) chords[i] = std::hypot(px[(i + 1) % n] - px[i], py[(i + 1) % n] - py[i]);
     std::vector<double> sorted = chords;
     std::nth_element(sorted.begin(), sorted.begin() + n / 2, sorted.end());
     const double median = sorted[n / 2];
