@@ -110,6 +110,13 @@ struct Spec {
 const std::vector<std::string> kKinds = {"straight", "arc", "clothoid"};
 const std::vector<std::string> kCommonKeys = {"id", "width", "to_width"};
 
+// Refuses a segment longer than kMaxSegmentLength, as written or as a closure makes it: a typing
+// error, whose length would also overflow the piece count of the pose integration (Advance).
+void RequireSegmentLength(const Context& c, const YAML::Node& node, const std::string& what, double length) {
+  if (length > kMaxSegmentLength)
+    c.Fail(node, what + " is " + Num(length) + " m long, more than the " + Num(kMaxSegmentLength) + " m a segment may have");
+}
+
 Spec ParseSegment(const Context& c, const YAML::Node& item, int index) {
   const std::string what = "segment " + std::to_string(index + 1);
   if (!item.IsMap())
@@ -211,10 +218,7 @@ Spec ParseSegment(const Context& c, const YAML::Node& item, int index) {
       c.Fail(body, label + " must be a length or a map {length: M, to_curvature: K}");
     }
   }
-  // A longer segment is a typing error, and its length would overflow the integration's piece count.
-  if (spec.seg.length > kMaxSegmentLength)
-    c.Fail(body, label + " is " + Num(spec.seg.length) + " m long, more than the " + Num(kMaxSegmentLength) +
-                     " m a segment may have");
+  RequireSegmentLength(c, body, label, spec.seg.length);
   return spec;
 }
 
@@ -397,6 +401,7 @@ SegmentTrack ParseSegmentTrackSections(const std::string& yaml_text, const std::
       else
         note += "is " + Num(new_length, 8) + " m long instead of " + Num(arc.length, 8) + " m";
       note += " so that the heading turns by " + std::to_string(turns * 360) + " deg";
+      RequireSegmentLength(c, cl["heading"], "closing the heading, " + Describe(arc), new_length);
       track.notes.push_back(note);
       arc.length = new_length;
     }
@@ -433,6 +438,7 @@ SegmentTrack ParseSegmentTrackSections(const std::string& yaml_text, const std::
         if (!(s.length + d > 0.0))
           c.Fail(pos, "closing the gap of " + Num(std::hypot(gx, gy), 6) + " m would give " + Describe(s) +
                           " a negative length (" + Num(s.length + d, 6) + " m)");
+        RequireSegmentLength(c, pos, "closing the gap, " + Describe(s), s.length + d);
         track.notes.push_back("closure: " + Describe(s) + " is " + Num(s.length + d, 8) + " m long instead of " +
                               Num(s.length, 8) + " m so that the end meets the start");
         s.length += d;

@@ -248,6 +248,11 @@ TEST_CASE("segment track errors name the file and line", "[roads]") {
   CHECK_THAT(ErrorOf(head + "  - straight: 2e6\n"),
              Catch::StartsWith("test.yaml:4: segment 2 (straight) is 2000000 m long, more than the 1000000 m a segment may have"));
   CHECK_THAT(ErrorOf(head + "  - arc: {radius: 1e5, angle: 1000, direction: left}\n"), Catch::Contains("m long, more than the 1000000 m"));
+  // ... also when a closure makes it so (a nearly straight arc closing a 10 deg heading gap).
+  CHECK_THAT(ErrorOf("closed: true\nwidth: {left: 2, right: 2}\nclosure: {heading: t}\nsegments:\n"
+                     "  - arc: {radius: 50, angle: 350, direction: left}\n  - arc: {radius: 1e9, length: 100, direction: left, id: t}\n"),
+             Catch::StartsWith("test.yaml:3: closing the heading, arc 't' (line 6) is ") &&
+                 Catch::Contains("m long, more than the 1000000 m a segment may have"));
   CHECK_THAT(ErrorOf(head + "  - clothoid: 20\n"), Catch::Contains("last clothoid of an open track"));
   CHECK_THAT(ErrorOf(head + "  - clothoid: 20\n  - clothoid: {length: 5, to_curvature: 0}\n"),
              Catch::Contains("followed by another clothoid"));
