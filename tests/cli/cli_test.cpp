@@ -82,9 +82,10 @@ TEST_CASE("solve: converged run writes solution, midpoints, summary and log (exi
   CHECK(summary.find("\"status\": \"converged\"") != std::string::npos);
   CHECK(summary.find("\"hash\": \"") != std::string::npos);
   // The peak memory of the solve's process: at least the size of the loaded program, below the machine's.
-  const size_t at = summary.find("\"peak_memory_mb\": ");
+  const std::string key = "\"peak_memory_mb\": ";
+  const size_t at = summary.find(key);
   REQUIRE(at != std::string::npos);
-  const double peak_mb = std::stod(summary.substr(at + 18));
+  const double peak_mb = std::stod(summary.substr(at + key.size()));
   CHECK(peak_mb > 5.0);
   CHECK(peak_mb < 4096.0);
 
