@@ -1,13 +1,14 @@
 #!/usr/bin/python3
 """The laps and their peers side by side (issue 13): for each lap model on the embedded circuit and,
 when ../shared/tracks/tumftm/Catalunya.csv is there, on Catalunya (--set L=, nothing else per track),
-the same model file, mesh and naive start solved by
+the same model file, mesh and start (the model's guess: the quasi-steady speed for the point mass,
+the naive start for the vehicles) solved by
 
   newton          costate's affine-invariant Newton through the model's continuation (the default)
   kinsol          SUNDIALS KINSOL (line search) on the same residuals and continuation
   ipopt           Ipopt's direct transcription (same midpoint rule, exact Hessian, MUMPS) through the
                   same continuation
-  ipopt, direct   Ipopt on the final problem straight from the naive start (--no-continuation), as
+  ipopt, direct   Ipopt on the final problem straight from that start (--no-continuation), as
                   a direct-method user would run it
 
 Prints per run: status, Newton/Ipopt iterations over all continuation solves, the solve's wall time
@@ -32,12 +33,16 @@ BACKENDS = {'newton': ['--solver', 'newton'], 'kinsol': ['--solver', 'kinsol'], 
             'ipopt-direct': ['--solver', 'ipopt', '--no-continuation']}
 
 
-def export(costate, source, out):
-    text = subprocess.run([costate, 'track', 'export', source, '-o', out, '--force'], capture_output=True, text=True,
-                          check=True).stdout
+# The quasi-steady start of the models that read it (costate track export --qss: mu g, P/m, cD/m).
+QSS = {'point_mass': ['grip=9.81', 'power=191.667', 'drag=6.25e-4']}
+
+
+def export(costate, source, out, model):
+    qss = [a for limit in QSS.get(model, []) for a in ('--qss', limit)]
+    text = subprocess.run([costate, 'track', 'export', source, '-o', out, '--force'] + qss, capture_output=True,
+                          text=True, check=True).stdout
     length = next(line.split('[0, ')[1].rstrip(']') for line in text.splitlines() if line.startswith('model domain:'))
-    return ['--data', 'kappa=%s/kappa.csv' % out, '--data', 'wL=%s/wL.csv' % out, '--data', 'wR=%s/wR.csv' % out,
-            '--set', 'L=' + length]
+    return ['--data', out, '--set', 'L=' + length]
 
 
 def main():
@@ -49,16 +54,17 @@ def main():
     ap.add_argument('--max-iterations', type=int, default=3000, help='per solve, for every backend')
     args = ap.parse_args()
     work = tempfile.mkdtemp(prefix='lap-peers-')
-    tracks = [('ring', export(args.costate, 'embedded:costate_ring', os.path.join(work, 'ring')))]
+    tracks = [('ring', 'embedded:costate_ring')]
     catalunya = os.path.join(ROOT, '..', 'shared', 'tracks', 'tumftm', 'Catalunya.csv')
     if os.path.exists(catalunya):
-        tracks.append(('catalunya', export(args.costate, catalunya, os.path.join(work, 'catalunya'))))
+        tracks.append(('catalunya', catalunya))
     print('laps and peers, %d intervals, %d cores, load %s' % (args.mesh, os.cpu_count(),
                                                               open('/proc/loadavg').read().split()[0]))
     print('%-11s %-10s %-13s %-14s %6s %9s %12s %8s %9s %9s' % ('model', 'track', 'backend', 'status', 'iters',
                                                               'solve[s]', 'objective', 'RSS[MB]', 'it/newton', 't/newton'))
     for model in args.models.split(','):
-        for track, data in tracks:
+        for track, source in tracks:
+            data = export(args.costate, source, os.path.join(work, '%s_%s' % (track, model)), model)
             newton = None
             for backend in args.backends.split(','):
                 out = os.path.join(work, '%s_%s_%s' % (model, track, backend))

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The point-mass lap of the embedded circuit costate_ring at 3000 intervals (issue 5), open and
-# periodic (examples/laps/point_mass_ring.yaml, point_mass_ring_cyclic.yaml), each from the naive
+# periodic (examples/laps/point_mass_ring.yaml, point_mass_ring_cyclic.yaml), each from the quasi-steady
 # start through the model's continuation. Prints per lap: lap time, mesh points, unknowns
 # (equations), Newton iterations per continuation phase and in total, final scaled residual, the
 # solve's time and the command's wall time (generation and compilation are cached: the first run
@@ -20,20 +20,21 @@ intervals=${1:-3000}
 solver=${2:-newton}
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
-"$costate" track export examples/tracks/costate_ring.yaml -o "$out/ring" > /dev/null
-data=(--data kappa="$out/ring/kappa.csv" --data wL="$out/ring/wL.csv" --data wR="$out/ring/wR.csv")
+qss=(--qss grip=9.81 --qss power=191.667 --qss drag=6.25e-4)  # the quasi-steady start: mu g, P/m, cD/m
+"$costate" track export examples/tracks/costate_ring.yaml -o "$out/ring" "${qss[@]}" > /dev/null
+data=(--data "$out/ring")
 echo "costate_ring, $intervals intervals, solver $solver, $(nproc) cores, load $(cut -d' ' -f1-3 /proc/loadavg)"
 cases=(point_mass_ring point_mass_ring_cyclic)
 catalunya=../shared/tracks/tumftm/Catalunya.csv
 if [ -f "$catalunya" ]; then
-  length=$("$costate" track export "$catalunya" -o "$out/catalunya" | sed -n 's/^model domain: \[0, \(.*\)\]$/\1/p')
+  length=$("$costate" track export "$catalunya" -o "$out/catalunya" "${qss[@]}" | sed -n 's/^model domain: \[0, \(.*\)\]$/\1/p')
   cases+=(point_mass_catalunya_cyclic)
 fi
 for model in "${cases[@]}"; do
   file="examples/laps/$model.yaml"; tables=("${data[@]}"); kappa="$out/ring/kappa.csv"
   if [ "$model" = point_mass_catalunya_cyclic ]; then
     file=examples/laps/point_mass_ring_cyclic.yaml; kappa="$out/catalunya/kappa.csv"
-    tables=(--data kappa="$kappa" --data wL="$out/catalunya/wL.csv" --data wR="$out/catalunya/wR.csv" --set L="$length")
+    tables=(--data "$out/catalunya" --set L="$length")
   fi
   start=$(date +%s.%N)
   "$costate" solve "$file" "${tables[@]}" --mesh "$intervals" --solver "$solver" \

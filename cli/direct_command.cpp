@@ -23,6 +23,7 @@
 
 #include "arguments.hpp"
 #include "commands.hpp"
+#include "data_arguments.hpp"
 #include "json_reader.hpp"
 #include "costate/data_table.hpp"
 #include "costate/did_you_mean.hpp"
@@ -48,7 +49,7 @@ struct DirectArgs {
   std::string linear_solver = "mumps";
   double threshold = 1e-6;           // relative objective gap
   double costate_threshold = 1e-3;   // largest costate difference relative to the costate's size
-  std::vector<std::pair<std::string, std::string>> data;
+  std::vector<DataArgument> data;
   std::string interpolation = "linear";
   std::string cache;
   bool quiet = false;
@@ -92,10 +93,7 @@ DirectArgs ParseArgs(const std::vector<std::string>& args) {
     } else if (arg == "--model") {
       a.model = value();
     } else if (arg == "--data") {
-      const std::string& text = value();
-      const auto eq = text.find('=');
-      if (eq == std::string::npos || eq == 0 || eq + 1 == text.size()) throw InputError("--data expects NAME=FILE, got '" + text + "'");
-      a.data.push_back({text.substr(0, eq), text.substr(eq + 1)});
+      a.data.push_back(ParseDataArgument(value()));
     } else if (arg == "--interpolation") {
       a.interpolation = value();
     } else if (arg == "--cache") {
@@ -187,18 +185,7 @@ int VerifyDirect(const std::vector<std::string>& raw_args) {
       notes.push_back("no constants in the summary: the model's defaults");
     }
 
-    std::map<std::string, std::pair<std::string, std::string>> tables;
-    for (const auto& d : settings.data)
-      if (!d.file.empty())
-        tables[d.name] = {(fs::path(model_file).parent_path() / d.file).string(), d.interpolation.empty() ? "linear" : d.interpolation};
-    for (const auto& [name, f] : args.data) tables[name] = {f, args.interpolation};
-    Discretisation::DataTables data;
-    for (const auto& [name, spec] : tables) {
-      if (!fs::exists(spec.first)) throw InputError("data file " + spec.first + " for data function '" + name + "' does not exist");
-      DataTableOptions table_options;
-      table_options.interpolation = InterpolationFromString(spec.second);
-      data.emplace(name, DataTable::FromCsv(spec.first, table_options));
-    }
+    Discretisation::DataTables data = LoadDataTables(problem->DataNames(), settings.data, model_file, args.data, args.interpolation);
 
     solution = Solution::ReadCsv(solution_path.string(), *problem, &notes);
     if (auto rho = ParametersFromSummary(summary, problem->ParamNames()); !rho.empty()) solution.rho = rho;

@@ -28,6 +28,8 @@ solve options:
   --mesh N                 uniform mesh of N intervals (default: the model file's mesh)
   --set NAME=VALUE         override a constant (also penalty epsilon/tolerance and switches); repeatable
   --data NAME=FILE         table of a data function (CSV z,value); repeatable
+  --data DIR               every data function of the model whose NAME.csv is in DIR (the folder
+                           costate track export writes); a later --data wins
   --interpolation KIND     linear (default) or spline, for --data tables
   --guess FILE             start from an earlier solution.csv (any mesh)
   --start auto|guess|direct
@@ -71,7 +73,7 @@ verify options (costate verify --shooting OUTDIR; reads OUTDIR/summary.json and 
                            g = 0 (the state and costate equations under the computed controls; for models
                            whose eliminated controls make the Hamiltonian flow explode within a window)
   --model FILE             the model file, when summary.json's path does not resolve from here
-  --data NAME=FILE         table of a data function, as for solve; --interpolation, --cache, --quiet too
+  --data NAME=FILE|DIR     tables of data functions, as for solve; --interpolation, --cache, --quiet too
   writes OUTDIR/verify_shooting.json; exit 0 passed, 1 defect above T or a window failed, 2 bad input
 
 verify --direct options (the same midpoint rule, controls as NLP variables, Ipopt with MUMPS):

@@ -16,6 +16,7 @@
 
 #include "arguments.hpp"
 #include "commands.hpp"
+#include "data_arguments.hpp"
 #include "direct_command.hpp"
 #include "costate/adapters/ipopt_backend.hpp"
 #include "costate/adapters/registry.hpp"
@@ -98,7 +99,7 @@ struct SolveArgs {
   std::string model;
   int mesh = 0;
   std::vector<std::pair<std::string, double>> set;
-  std::vector<std::pair<std::string, std::string>> data;
+  std::vector<DataArgument> data;
   std::string interpolation = "linear";
   std::string guess;
   // Where the first solve starts: the model's guess, the direct transcription, or the model's
@@ -176,7 +177,7 @@ SolveArgs ParseSolveArgs(const std::vector<std::string>& args) {
       auto [name, v] = SplitAssignment(value(), "--set");
       a.set.push_back({name, ParseNumber(v, "--set " + name)});
     } else if (arg == "--data") {
-      a.data.push_back(SplitAssignment(value(), "--data"));
+      a.data.push_back(ParseDataArgument(value()));
     } else if (arg == "--interpolation") {
       a.interpolation = value();
     } else if (arg == "--guess") {
@@ -396,19 +397,7 @@ int Solve(const std::vector<std::string>& raw_args) {
                 << (build.from_cache ? "plugin from cache" : "generated and compiled") << "\n";
     Problem problem = Problem::Load(build.plugin_path, build.hash);
 
-    // Data tables: the model file's defaults (relative to it), then --data.
-    std::map<std::string, std::pair<std::string, std::string>> tables;  // name -> (file, interpolation)
-    for (const auto& d : settings.data)
-      if (!d.file.empty())
-        tables[d.name] = {(fs::path(args.model).parent_path() / d.file).string(), d.interpolation.empty() ? "linear" : d.interpolation};
-    for (const auto& [name, file] : args.data) tables[name] = {file, args.interpolation};
-    Discretisation::DataTables data;
-    for (const auto& [name, spec] : tables) {
-      if (!fs::exists(spec.first)) throw InputError("data file " + spec.first + " for data function '" + name + "' does not exist");
-      DataTableOptions options;
-      options.interpolation = InterpolationFromString(spec.second);
-      data.emplace(name, DataTable::FromCsv(spec.first, options));
-    }
+    Discretisation::DataTables data = LoadDataTables(problem.DataNames(), settings.data, args.model, args.data, args.interpolation);
 
     // `domain: [0, L]`: the mesh ends at L's value, --set L=... included (an unknown --set name is
     // reported by SetConstant below).

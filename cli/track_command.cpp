@@ -5,6 +5,7 @@
 //   costate track info embedded:costate_ring
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -12,10 +13,12 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <optional>
 #include <sstream>
 
 #include "commands.hpp"
 #include "costate/errors.hpp"
+#include "costate/roads/speed_profile.hpp"
 #include "costate/roads/track.hpp"
 
 namespace costate::cli {
@@ -26,7 +29,8 @@ namespace {
 
 const char* const kTrackUsage = R"(usage:
   costate track show FILE -o OUT.png [--profile] [--step DS]   draw the track (gnuplot, pngcairo)
-  costate track export FILE -o DIR [--step DS] [--force]       write DIR/{kappa,wL,wR,road}.csv
+  costate track export FILE -o DIR [--step DS] [--force] [--qss NAME=VALUE]...
+                                                               write DIR/{kappa,wL,wR,road}.csv
   costate track info FILE                                      print length, closure, fit figures
 FILE: a segment list (.yaml), a centre-line CSV (.csv: x_m,y_m,w_tr_right_m,w_tr_left_m) or
 embedded:NAME (embedded: costate_ring, u_curve). Centre-line fit options:
@@ -34,6 +38,13 @@ embedded:NAME (embedded: costate_ring, u_curve). Centre-line fit options:
   --max-error M       largest distance at most M (default 1)
   --smoothing L       a fixed smoothing lambda (m^3) instead of the two targets
   --width-cutoff M    width features shorter than M metres are smoothed (default 20; 0: none)
+The quasi-steady speed profile along the reference line (a start for lap models; docs/method.md
+section 8), written as DIR/{V_qss,ax_qss,ay_qss}.csv when any --qss is given:
+  --qss grip=A        the largest acceleration in any direction, m/s^2 (a friction circle: mu g); required
+  --qss power=P       engine power per unit mass, W/kg (default: no limit)
+  --qss drag=D        drag per unit mass cD/m, 1/m: a deceleration D V^2 (default 0)
+  --qss top=V         top speed, m/s (default: none)
+  --qss start=V       the speed at s = 0 of an open lap; without it the lap is periodic (closed roads)
 )";
 
 struct TrackArgs {
@@ -41,6 +52,7 @@ struct TrackArgs {
   double step = 1.0;
   bool profile = false, force = false;
   TrackOptions options;
+  std::optional<SpeedLimits> qss;  // --qss given
 };
 
 double NumberArg(const std::string& option, const std::string& value) {
@@ -163,24 +175,34 @@ int Export(const TrackArgs& a, const Road& road) {
   const auto tables = road.ToDataTables(options);
   const fs::path dir = a.output;
   fs::create_directories(dir);
-  const std::vector<std::string> names = {options.kappa_name, options.width_left_name, options.width_right_name};
+  std::vector<std::string> names = {options.kappa_name, options.width_left_name, options.width_right_name};
+  const DataTable& kappa = tables.at(options.kappa_name);
+  std::optional<SpeedProfile> qss;
+  if (a.qss) {
+    if (!a.qss->start_speed && !road.Info().closed)
+      throw InputError("--qss: the road is open, so the lap needs its start speed (--qss start=V)");
+    qss = QuasiSteadySpeed(kappa.Z(), kappa.Values(), *a.qss);
+    names.insert(names.end(), {"V_qss", "ax_qss", "ay_qss"});
+  }
   if (!a.force)
     for (const std::string& n : names)
       if (fs::exists(dir / (n + ".csv")))
         throw InputError((dir / (n + ".csv")).string() + " exists (use --force to overwrite)");
   std::string written;
   for (const std::string& n : names) {
-    const DataTable& t = tables.at(n);
+    const std::vector<double>& values = n == "V_qss"    ? qss->speed
+                                        : n == "ax_qss" ? qss->ax
+                                        : n == "ay_qss" ? qss->ay
+                                                        : tables.at(n).Values();
     const fs::path file = dir / (n + ".csv");
     std::ofstream out(file);
     out << "s," << n << "\n" << std::setprecision(17);  // round trip: the last s is the model's domain end
-    for (int i = 0; i < t.size(); ++i) out << t.Z()[i] << ',' << t.Values()[i] << '\n';
+    for (int i = 0; i < kappa.size(); ++i) out << kappa.Z()[i] << ',' << values[i] << '\n';
     if (!out) throw InputError("cannot write " + file.string());
     written += (written.empty() ? "" : ", ") + file.string();
   }
   WriteRoadCsv(dir / "road.csv", road.Sample(a.step));
   const RoadInfo& info = road.Info();
-  const DataTable& kappa = tables.at(options.kappa_name);
   std::cout << info.BriefReport();
   std::cout << "tables: " << kappa.size() << " points over [0, " << Format(road.Length(), 10) << "] m (step "
             << Format(a.step, 6) << " m, " << ToString(kappa.Options().interpolation) << " interpolation intended)\n";
@@ -190,8 +212,18 @@ int Export(const TrackArgs& a, const Road& road) {
     std::cout << ", fit position error RMS " << std::fixed << std::setprecision(3) << info.fit->rms_error << " m, max "
               << info.fit->max_error << " m";
   std::cout << "\nmodel domain: [0, " << Format(road.Length(), 17) << "]";
+  if (qss) {
+    const auto [slowest, fastest] = std::minmax_element(qss->speed.begin(), qss->speed.end());
+    std::cout << "\nquasi-steady lap on the reference line (" << (a.qss->start_speed ? "open" : "periodic")
+              << "): " << std::fixed << std::setprecision(3) << qss->lap_time << " s, speed " << std::setprecision(2)
+              << *slowest << " to " << *fastest << " m/s";
+    if (qss->start_too_fast)
+      std::cout << "\nnote: the start speed " << *a.qss->start_speed << " m/s is more than the braking pass allows at"
+                << " s = 0 (" << qss->speed.front() << " m/s); the profile starts there";
+  }
   std::cout << "\nwrote " << written << ", " << (dir / "road.csv").string() << "\n";
-  std::cout << "use: costate solve MODEL.yaml --data " << options.kappa_name << "=" << (dir / "kappa.csv").string()
+  std::cout << "use: costate solve MODEL.yaml --data " << dir.string()
+            << (info.fit ? " --interpolation spline" : "") << "\n  or: costate solve MODEL.yaml --data " << options.kappa_name << "=" << (dir / "kappa.csv").string()
             << " --data " << options.width_left_name << "=" << (dir / (options.width_left_name + ".csv")).string()
             << " --data " << options.width_right_name << "=" << (dir / (options.width_right_name + ".csv")).string()
             << (info.fit ? " --interpolation spline" : "") << "\n";
@@ -228,12 +260,28 @@ int Track(const std::vector<std::string>& args) {
         a.options.fit.smoothing = NumberArg(arg, value());
         a.options.fit.rule = SmoothingRule::kFixed;
       } else if (arg == "--width-cutoff") a.options.fit.width_cutoff = NumberArg(arg, value());
+      else if (arg == "--qss") {
+        if (!a.qss) a.qss.emplace();
+        const std::string text = value();
+        const auto eq = text.find('=');
+        if (eq == std::string::npos) throw InputError("--qss expects NAME=VALUE, got '" + text + "'");
+        const std::string name = text.substr(0, eq);
+        const double v = NumberArg("--qss " + name, text.substr(eq + 1));
+        if (name == "grip") a.qss->grip = v;
+        else if (name == "power") a.qss->power = v;
+        else if (name == "drag") a.qss->drag = v;
+        else if (name == "top") a.qss->top_speed = v;
+        else if (name == "start") a.qss->start_speed = v;
+        else throw InputError("--qss: unknown limit '" + name + "' (grip, power, drag, top, start)");
+      }
       else if (!arg.empty() && arg[0] == '-') throw InputError("unknown option '" + arg + "'");
       else if (a.file.empty()) a.file = arg;
       else throw InputError("more than one track file ('" + a.file + "', '" + arg + "')");
     }
     if (a.file.empty()) throw InputError("no track file");
     if (!(a.step > 0.0)) throw InputError("--step must be positive");
+    if (a.qss && a.sub != "export") throw InputError("--qss is an option of track export");
+    if (a.qss) a.qss->Check("--qss");
     const Road road = LoadRoad(a.file, a.options);
     if (a.sub == "show") return Show(a, road);
     if (a.sub == "export") return Export(a, road);

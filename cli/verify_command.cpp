@@ -20,6 +20,7 @@
 
 #include "arguments.hpp"
 #include "commands.hpp"
+#include "data_arguments.hpp"
 #include "json_reader.hpp"
 #include "direct_command.hpp"
 #include "costate/data_table.hpp"
@@ -50,7 +51,7 @@ struct VerifyArgs {
   double threshold = 1e-4;
   long max_steps = 50000;
   bool frozen_controls = false;
-  std::vector<std::pair<std::string, std::string>> data;
+  std::vector<DataArgument> data;
   std::string interpolation = "linear";
   std::string cache;
   bool quiet = false;
@@ -90,11 +91,7 @@ VerifyArgs ParseVerifyArgs(const std::vector<std::string>& args) {
     } else if (arg == "--model") {
       a.model = value();
     } else if (arg == "--data") {
-      const std::string& text = value();
-      const auto eq = text.find('=');
-      if (eq == std::string::npos || eq == 0 || eq + 1 == text.size())
-        throw InputError("--data expects NAME=FILE, got '" + text + "'");
-      a.data.push_back({text.substr(0, eq), text.substr(eq + 1)});
+      a.data.push_back(ParseDataArgument(value()));
     } else if (arg == "--interpolation") {
       a.interpolation = value();
     } else if (arg == "--cache") {
@@ -176,19 +173,7 @@ int Verify(const std::vector<std::string>& raw_args) {
       notes.push_back("no constants in the summary: the model's defaults");
     }
 
-    // Data tables: the model file's defaults (relative to it), then --data.
-    std::map<std::string, std::pair<std::string, std::string>> tables;  // name -> (file, interpolation)
-    for (const auto& d : settings.data)
-      if (!d.file.empty())
-        tables[d.name] = {(fs::path(model_file).parent_path() / d.file).string(), d.interpolation.empty() ? "linear" : d.interpolation};
-    for (const auto& [name, f] : args.data) tables[name] = {f, args.interpolation};
-    ShootingVerification::DataTables data;
-    for (const auto& [name, spec] : tables) {
-      if (!fs::exists(spec.first)) throw InputError("data file " + spec.first + " for data function '" + name + "' does not exist");
-      DataTableOptions options;
-      options.interpolation = InterpolationFromString(spec.second);
-      data.emplace(name, DataTable::FromCsv(spec.first, options));
-    }
+    ShootingVerification::DataTables data = LoadDataTables(problem.DataNames(), settings.data, model_file, args.data, args.interpolation);
 
     solution = Solution::ReadCsv(solution_path.string(), problem, &notes);
     if (auto rho = ParametersFromSummary(summary, problem.ParamNames()); !rho.empty()) solution.rho = rho;

@@ -18,6 +18,7 @@ add_library(costate_roads STATIC
   src/periodic_spline.cpp
   src/centreline_fit.cpp
   src/segment_track.cpp
+  src/speed_profile.cpp
   src/track.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/embedded_tracks.cpp)
 add_library(costate::roads ALIAS costate_roads)

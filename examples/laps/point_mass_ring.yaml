@@ -2,9 +2,9 @@
 # fixed on the line, final state free, as in the seed paper). point_mass_ring_cyclic.yaml is the same
 # model with the periodic lap (it differs only in the lines marked "# open lap"; a test checks that).
 #
-#   costate track export examples/tracks/costate_ring.yaml -o ring
-#   costate solve examples/laps/point_mass_ring.yaml --data kappa=ring/kappa.csv \
-#       --data wL=ring/wL.csv --data wR=ring/wR.csv --mesh 3000 -o out/lap
+#   costate track export examples/tracks/costate_ring.yaml -o ring \
+#       --qss grip=9.81 --qss power=191.667 --qss drag=6.25e-4     # mu g, P/m, cD/m of this car
+#   costate solve examples/laps/point_mass_ring.yaml --data ring --mesh 3000 -o out/lap
 #
 # (examples/laps/README.md: results, the checks, the solvers compared.)
 #
@@ -54,12 +54,15 @@ constants:
   jx_max: 1000         # m/s^3, rate limit of ax (numerical device, see above)
   jy_max: 1000         # m/s^3, rate limit of ay
   # continuation only (method.md section 5): weight of the lap time, and of a tracking term that
-  # makes the naive start (centre line at V_ref) the solution of the first problem
+  # makes the start (the centre line at the quasi-steady speed V_qss) nearly the solution of the first problem
   w_time: 1
   w_track: 0
   n_ref: 1             # m
-  V_ref: 20            # m/s, a slow speed on any circuit
-data: [kappa, wL, wR]  # costate track export: kappa.csv, wL.csv, wR.csv (linear interpolation is exact for segment tracks)
+  V_ref: 20            # m/s, the speed scale of the tracking term
+# costate track export: the road (kappa, wL, wR: linear interpolation is exact for segment tracks)
+# and, with --qss, the quasi-steady speed along the centre line with its accelerations (V_qss,
+# ax_qss = V dV/ds, ay_qss = V^2 kappa; docs/method.md section 8), the start of the continuation
+data: [kappa, wL, wR, V_qss, ax_qss, ay_qss]
 states: [n, alpha, V, ax, ay]
 controls: [jx, jy]
 definitions:
@@ -74,7 +77,7 @@ dynamics:
     ay: jy_max*jy/sdot
 cost:
   # the lap time (w_time = 1, w_track = 0 once the continuation is done) plus the penalties below
-  lagrange: w_time/sdot + w_track*((n/n_ref)^2 + ((V - V_ref)/V_ref)^2)
+  lagrange: w_time/sdot + w_track*((n/n_ref)^2 + ((V - V_qss(s))/V_ref)^2)
 controls_bounds:
   # barriers on the rates (all the penalties together add 0.009 s to the 83.2 s lap at 3000 intervals)
   jx: {min: -1, max: 1, penalty: cos_log, epsilon: 1e-3, tolerance: 1e-2}
@@ -88,12 +91,15 @@ constraints:
 boundary:
   initial: {n: 0, alpha: 0, V: V_start}   # ax, ay free at the start, everything free at the end   # open lap
 guess:
-  states: {V: V_ref}                      # the naive start: centre line, constant speed, zero costates
+  # the start: the centre line at the quasi-steady speed (braking before every corner, so it is
+  # feasible on any road), its forces (ax adds the drag back), zero costates
+  states: {V: V_qss(s), ax: ax_qss(s) + cD*V_qss(s)^2/m, ay: ay_qss(s)}
 mesh: {intervals: 500}                    # tests and quick runs; the full lap: --mesh 3000
-# From the naive start to the lap, with nothing that depends on the track (the same phases solve the
-# periodic lap, every parameter variation of tests/laps and the nine circuits of ../shared/tracks):
-#  1. at s = 0 the problem is to follow the centre line at V_ref (the naive start is its solution
-#     but for the dynamics); the lap-time weight rises to 1 while the tracking weight falls
+# From the quasi-steady start to the lap, with nothing that depends on the track (the same phases
+# solve the periodic lap, every parameter variation of tests/laps and the nine circuits of
+# ../shared/tracks):
+#  1. at s = 0 the problem is to follow the centre line at the quasi-steady speed (the start is its
+#     solution but for the rate limits); the lap-time weight rises to 1 while the tracking weight falls
 #     geometrically to 1e-6. The penalties are loose (tolerances 1: the friction circle may be
 #     exceeded by 40 % before its penalty reaches epsilon, the road edge by 1 m), so these solves,
 #     which move the line by metres and the speed by tens of m/s, meet few kinks of a penalty
@@ -101,9 +107,9 @@ mesh: {intervals: 500}                    # tests and quick runs; the full lap: 
 #  2. the tracking term goes, the penalties tighten to their final tolerances (geometrically, 1 to
 #     1e-2: the constraints become active where the lap needs them);
 #  3. the rate barriers sharpen (epsilon 1e-2 -> 1e-3) in one solve.
-# The tolerances of phase 1 decide the cost (examples/laps/README.md, "Continuation"): 0.1, as in
-# earlier versions, takes 1129 Newton iterations at 3000 intervals, 994 of them in phase 1; 1 takes
-# 358; 10 takes 265 on this circuit but fails on four of the nine circuits.
+# The tolerances of phase 1 decide the cost (examples/laps/README.md, "Continuation"): from the
+# naive start (centre line at 20 m/s), 0.1 as in earlier versions takes 1129 Newton iterations at
+# 3000 intervals, 994 of them in phase 1; 1 takes 358; from the quasi-steady start 1 takes 271.
 # A constant keeps its value from phase to phase; the file's values are the final ones, so phase 1
 # states the loose values it starts from.
 continuation:

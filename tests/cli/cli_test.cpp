@@ -59,12 +59,13 @@ std::string Slurp(const fs::path& p) {
 std::string Out(const std::string& name) { return (fs::path(COSTATE_TEST_TMP_DIR) / name).string(); }
 
 // The point-mass lap of the embedded circuit (long enough to be stopped): the model file and its
-// road's data tables, exported into `work`/ring.
+// data tables (the road and its quasi-steady speed), exported into `work`/ring.
 std::string PointMassLap(const std::string& work) {
   fs::remove_all(work);
-  REQUIRE(Costate("track export embedded:costate_ring -o " + work + "/ring").code == 0);
-  return std::string(COSTATE_EXAMPLES_DIR) + "/laps/point_mass_ring.yaml --data kappa=" + work + "/ring/kappa.csv --data wL=" +
-         work + "/ring/wL.csv --data wR=" + work + "/ring/wR.csv";
+  REQUIRE(Costate("track export embedded:costate_ring -o " + work +
+                  "/ring --qss grip=9.81 --qss power=191.667 --qss drag=6.25e-4")
+              .code == 0);
+  return std::string(COSTATE_EXAMPLES_DIR) + "/laps/point_mass_ring.yaml --data " + work + "/ring";
 }
 
 }  // namespace
@@ -393,7 +394,91 @@ boundary: {initial: {x: 1}}
   CHECK(r.output.find("data file no_such_file.csv for data function 'kappa' does not exist") != std::string::npos);
   Run missing = Costate("solve " + model + " -o " + Out("no_data") + " --quiet --force");
   CHECK(missing.code == 2);
-  CHECK(missing.output.find("kappa") != std::string::npos);
+  CHECK(missing.output.find("no table for data function 'kappa' of " + model +
+                            " (--data kappa=FILE, or --data DIR with kappa.csv in DIR)") != std::string::npos);
+}
+
+TEST_CASE("solve: --data DIR reads every data function of the model from DIR/NAME.csv", "[cli]") {
+  const std::string model = WriteModel("data_dir", R"(name: data_dir
+independent: s
+domain: [0, 1]
+data: [kappa, offset]
+states: [x]
+controls: [u]
+dynamics:
+  ode: {x: u + kappa(s)}
+cost: {lagrange: (x - offset(s))^2 + u^2}
+boundary: {initial: {x: 1}}
+)");
+  const fs::path dir = Out("data_dir_tables");
+  fs::create_directories(dir);
+  std::ofstream(dir / "kappa.csv") << "s,kappa\n0,0.5\n1,0.5\n";
+  std::ofstream(dir / "offset.csv") << "s,offset\n0,0\n1,2\n";
+  std::ofstream(dir / "unused.csv") << "s,unused\n0,0\n1,1\n";
+  const fs::path other = Out("data_dir_other.csv");
+  std::ofstream(other) << "s,kappa\n0,-0.5\n1,-0.5\n";
+  Run by_dir = Costate("solve " + model + " --data " + dir.string() + " -o " + Out("data_dir") + " --quiet --force");
+  INFO(by_dir.output);
+  REQUIRE(by_dir.code == 0);
+  Run by_name = Costate("solve " + model + " --data kappa=" + (dir / "kappa.csv").string() + " --data offset=" +
+                        (dir / "offset.csv").string() + " -o " + Out("data_dir_named") + " --quiet --force");
+  REQUIRE(by_name.code == 0);
+  CHECK(Slurp(Out("data_dir") + "/solution.csv") == Slurp(Out("data_dir_named") + "/solution.csv"));
+  // A later --data NAME=FILE wins over the folder's table.
+  Run later = Costate("solve " + model + " --data " + dir.string() + " --data kappa=" + other.string() + " -o " +
+                      Out("data_dir_later") + " --quiet --force");
+  REQUIRE(later.code == 0);
+  CHECK(Slurp(Out("data_dir") + "/solution.csv") != Slurp(Out("data_dir_later") + "/solution.csv"));
+  // A folder without any of the model's tables, and an argument that is neither form.
+  const fs::path empty = Out("data_dir_empty");
+  fs::create_directories(empty);
+  Run none = Costate("solve " + model + " --data " + empty.string() + " -o " + Out("data_dir_none") + " --quiet --force");
+  CHECK(none.code == 2);
+  CHECK(none.output.find("--data " + empty.string() +
+                         ": the folder holds none of the model's data tables (kappa.csv, offset.csv)") != std::string::npos);
+  Run neither = Costate("solve " + model + " --data no_such_folder -o " + Out("data_dir_none") + " --quiet --force");
+  CHECK(neither.code == 2);
+  CHECK(neither.output.find("--data expects NAME=FILE or a folder, got 'no_such_folder'") != std::string::npos);
+}
+
+TEST_CASE("track export --qss: the quasi-steady speed tables, and their errors", "[cli]") {
+  const std::string dir = Out("qss_ring");
+  fs::remove_all(dir);
+  Run r = Costate("track export embedded:costate_ring -o " + dir + " --qss grip=9.81 --qss power=191.667 --qss drag=6.25e-4");
+  INFO(r.output);
+  REQUIRE(r.code == 0);
+  CHECK(r.output.find("quasi-steady lap on the reference line (periodic): ") != std::string::npos);
+  // One row per kappa row, on the same s; V^2 |kappa| within the grip.
+  const std::string kappa = Slurp(dir + "/kappa.csv"), speed = Slurp(dir + "/V_qss.csv");
+  std::istringstream k(kappa), v(speed);
+  std::string kline, vline;
+  std::getline(k, kline);
+  std::getline(v, vline);
+  CHECK(vline == "s,V_qss");
+  int rows = 0;
+  while (std::getline(k, kline) && std::getline(v, vline)) {
+    const auto kc = kline.find(','), vc = vline.find(',');
+    REQUIRE(kline.substr(0, kc) == vline.substr(0, vc));
+    const double curvature = std::stod(kline.substr(kc + 1)), velocity = std::stod(vline.substr(vc + 1));
+    REQUIRE(velocity * velocity * std::fabs(curvature) <= 9.81 * (1 + 1e-12));
+    ++rows;
+  }
+  CHECK(rows > 3000);
+  CHECK(!std::getline(v, vline));
+  CHECK(fs::exists(dir + "/ax_qss.csv"));
+  CHECK(fs::exists(dir + "/ay_qss.csv"));
+
+  Run no_grip = Costate("track export embedded:costate_ring -o " + dir + " --force --qss power=100");
+  CHECK(no_grip.code == 2);
+  CHECK(no_grip.output.find("--qss: grip is 0, it must be positive and finite (m/s^2)") != std::string::npos);
+  Run unknown = Costate("track export embedded:costate_ring -o " + dir + " --force --qss grpi=9.81");
+  CHECK(unknown.code == 2);
+  CHECK(unknown.output.find("--qss: unknown limit 'grpi' (grip, power, drag, top, start)") != std::string::npos);
+  Run open = Costate("track export embedded:u_curve -o " + Out("qss_u_curve") + " --force --qss grip=9.81");
+  CHECK(open.code == 2);
+  CHECK(open.output.find("--qss: the road is open, so the lap needs its start speed (--qss start=V)") != std::string::npos);
+  Run started = Costate("track export embedded:u_curve -o " + Out("qss_u_curve") + " --force --qss grip=9.81 --qss start=20");
+  CHECK(started.code == 0);
 }
 
 TEST_CASE("solve: a model error names the file and line (exit 2)", "[cli]") {

@@ -17,13 +17,13 @@ set(laps_cli --costate $<TARGET_FILE:costate>)
 add_test(NAME laps_export COMMAND ${COSTATE_LAPS_PYTHON} ${laps_driver} export ${laps_work} ${laps_cli})
 set_tests_properties(laps_export PROPERTIES FIXTURES_SETUP laps_ring LABELS laps)
 
-# The budgets: 358 and 310 Newton iterations measured (examples/laps/README.md), 10 % spare and more.
-add_test(NAME laps_qss_open COMMAND ${COSTATE_LAPS_PYTHON} ${laps_driver} qss ${laps_work} point_mass_ring --mesh 3000 --budget 400 ${laps_cli})
-add_test(NAME laps_qss_cyclic COMMAND ${COSTATE_LAPS_PYTHON} ${laps_driver} qss ${laps_work} point_mass_ring_cyclic --mesh 3000 --budget 400 ${laps_cli})
+# The budgets: 269 and 255 Newton iterations measured (examples/laps/README.md), 10 % spare and more.
+add_test(NAME laps_qss_open COMMAND ${COSTATE_LAPS_PYTHON} ${laps_driver} qss ${laps_work} point_mass_ring --mesh 3000 --budget 300 ${laps_cli})
+add_test(NAME laps_qss_cyclic COMMAND ${COSTATE_LAPS_PYTHON} ${laps_driver} qss ${laps_work} point_mass_ring_cyclic --mesh 3000 --budget 300 ${laps_cli})
 # The point mass on the nine circuits of ../shared/tracks/tumftm (skipped without ../shared), open
-# and periodic at 1000 intervals, each in at most 400 iterations (270 to 334 measured for the open laps).
+# and periodic at 1000 intervals, each in at most 300 iterations (213 to 274 measured).
 add_test(NAME laps_circuits COMMAND ${COSTATE_LAPS_PYTHON} ${laps_driver} circuits ${laps_work} point_mass_ring
-  --tracks ${PROJECT_SOURCE_DIR}/../shared/tracks/tumftm --mesh 1000 --budget 400 ${laps_cli})
+  --tracks ${PROJECT_SOURCE_DIR}/../shared/tracks/tumftm --mesh 1000 --budget 300 ${laps_cli})
 set_tests_properties(laps_circuits PROPERTIES LABELS "laps;slow" SKIP_RETURN_CODE 77 TIMEOUT 1800)
 add_test(NAME laps_ordering COMMAND ${COSTATE_LAPS_PYTHON} ${laps_driver} ordering ${laps_work} point_mass_ring --mesh 500 ${laps_cli})
 add_test(NAME laps_sensitivity COMMAND ${COSTATE_LAPS_PYTHON} ${laps_driver} sensitivity ${laps_work} point_mass_ring --mesh 500 ${laps_cli})

@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """End-to-end tests of the lap models (examples/laps/, examples/car/, examples/motorcycle/), run by ctest (tests/laps/CMakeLists.txt).
 
-  lap_tests.py export   WORK                      costate track export of costate_ring into WORK/ring
+  lap_tests.py export   WORK                      costate track export of costate_ring into WORK/ring, and with the
+                                                  quasi-steady speed of each vehicle that starts from it into WORK/ring_VEHICLE
   lap_tests.py agree    WORK                      the open and the periodic lap files (point mass, motorcycle, car), the U-curve and the ring motorcycle, are one model each
   lap_tests.py qss      WORK MODEL [--mesh N] [--budget K]
                                                   solve from the naive start (in at most K Newton iterations),
@@ -30,6 +31,22 @@ import time
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
 TRACK = os.path.join(ROOT, 'examples', 'tracks', 'costate_ring.yaml')
+# The limits of the quasi-steady start (costate track export --qss) of the models that read it, by
+# the folder of their model files: mu g, P/m, cD/m as in each file's header.
+QSS_LIMITS = {'laps': ['grip=9.81', 'power=191.667', 'drag=6.25e-4']}
+
+
+def vehicle(name):
+    """The folder of a model file's name: laps for point_mass_ring, car for car/ring."""
+    return name.split('/')[0] if '/' in name else 'laps'
+
+
+def export(costate, track, folder, kind):
+    """costate track export of TRACK into FOLDER, with the quasi-steady speed of the vehicle KIND
+    (a key of QSS_LIMITS, or None): (exit code, output)."""
+    qss = [a for limit in QSS_LIMITS.get(kind, []) for a in ('--qss', limit)]
+    rc, text, _ = run([costate, 'track', 'export', track, '-o', folder, '--force'] + qss)
+    return rc, text
 
 
 def model_path(name):
@@ -44,20 +61,21 @@ def run(cmd):
 
 
 class Lap:
-    def __init__(self, args):
+    def __init__(self, args, road=None):
         self.args = args
-        self.ring = os.path.join(args.work, 'ring')
+        self.ring = road or ring_folder(args.work, args.model)  # the tables of args.model
+        self.road = road
 
-    def data(self):
-        return ['--data', 'kappa=%s/kappa.csv' % self.ring, '--data', 'wL=%s/wL.csv' % self.ring,
-                '--data', 'wR=%s/wR.csv' % self.ring]
+    def data(self, model=None):
+        """--data for MODEL (default args.model): the given road folder, else the ring's for its vehicle."""
+        return ['--data', self.road or ring_folder(self.args.work, model or self.args.model)]
 
     def verify_direct(self, out, quiet=False):
         """costate verify --direct of the solve in OUT (Ipopt on its mesh): (exit code, output, wall time)."""
         return run([self.args.costate, 'verify', '--direct', out] + self.data() + (['--quiet'] if quiet else []))
 
     def solve(self, out, extra=(), mesh=None, model=None, solver=None, may_fail=False):
-        cmd = [self.args.costate, 'solve', model_path(model or self.args.model)] + self.data() + [
+        cmd = [self.args.costate, 'solve', model_path(model or self.args.model)] + self.data(model) + [
             '--mesh', str(mesh or self.args.mesh), '--solver', solver or self.args.solver, '-o', out, '--force', '--quiet'] + list(extra)
         rc, text, wall = run(cmd)
         summary = None
@@ -82,10 +100,19 @@ def lap_time(out, ring):
     return float(np.trapz((1 - sol['n'] * kappa) / (sol['V'] * np.cos(sol['alpha'])), sol['s']))
 
 
+def ring_folder(work, name):
+    """Where cmd_export put the tables model NAME reads."""
+    return os.path.join(work, 'ring_' + vehicle(name) if vehicle(name) in QSS_LIMITS else 'ring')
+
+
 def cmd_export(args):
-    rc, text, _ = run([args.costate, 'track', 'export', TRACK, '-o', os.path.join(args.work, 'ring'), '--force'])
-    print(text)
-    return rc
+    """WORK/ring (the road alone) and WORK/ring_KIND (with the quasi-steady speed of each vehicle kind)."""
+    failed = 0
+    for kind in [None] + sorted(QSS_LIMITS):
+        rc, text = export(args.costate, TRACK, os.path.join(args.work, 'ring_' + kind if kind else 'ring'), kind)
+        print(text)
+        failed += rc != 0
+    return 1 if failed else 0
 
 
 def model_body(name, marker):
@@ -165,14 +192,13 @@ def cmd_circuits(args):
     failures = []
     for name in tracks:
         road = os.path.join(args.work, 'circuits', name[:-4])
-        rc, text, _ = run([args.costate, 'track', 'export', os.path.join(args.tracks, name), '-o', road, '--force'])
+        rc, text = export(args.costate, os.path.join(args.tracks, name), road, vehicle(args.model))
         length = next((line.split('[0, ')[1].rstrip(']') for line in text.splitlines() if line.startswith('model domain:')), None)
         if rc != 0 or length is None:
             print(text)
             failures.append(name + ' (export)')
             continue
-        lap = Lap(args)
-        lap.ring = road
+        lap = Lap(args, road)
         for model in (args.model, args.model + '_cyclic'):
             out = os.path.join(road, model)
             s = lap.solve(out, ['--set', 'L=' + length], model=model, may_fail=True)

@@ -4,7 +4,8 @@ add_executable(costate_roads_tests
   road_test.cpp
   segment_track_test.cpp
   centreline_fit_test.cpp
-  track_test.cpp)
+  track_test.cpp
+  speed_profile_test.cpp)
 target_link_libraries(costate_roads_tests PRIVATE costate::roads Catch2::Catch2WithMain)
 set(roads_test_tmp ${CMAKE_CURRENT_BINARY_DIR}/tmp)
 file(MAKE_DIRECTORY ${roads_test_tmp})
