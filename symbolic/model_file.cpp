@@ -278,10 +278,11 @@ ex QuadraticInverse(const ex& r, const ex& a, const ex& b, const ex& eps, const 
   ex xi = r * GiNaC::pow(1 - tol, 2) * (b - a) / (4 * eps);
   return (a + b) / 2 + (b - a) / 2 * xi;
 }
-// Path constraint g <= 0. Exterior: epsilon at g = tolerance, smooth positive part (h = 1/20).
-ex ExteriorPenalty(const ex& gval, const ex& eps, const ex& tol) {
+// Path constraint g <= 0. Exterior: epsilon at g = tolerance, a positive part smoothed over a bend
+// `smooth` wide in units of the tolerance (1/20 by default).
+ex ExteriorPenalty(const ex& gval, const ex& eps, const ex& tol, const ex& smooth) {
   ex s = gval / tol;
-  ex pos = (s + GiNaC::sqrt(s * s + numeric(1, 400))) / 2;
+  ex pos = (s + GiNaC::sqrt(s * s + smooth * smooth)) / 2;
   return eps * pos * pos;
 }
 // Interior: zero at g = -tolerance, infinite at g = 0; undefined (recoverable error) beyond.
@@ -831,14 +832,17 @@ Ocp ParseModelSections(const std::string& path) {
       if (!spec.IsMap() || !spec["expr"]) reader.Fail(spec, "constraint '" + name + "' needs expr: (meaning expr <= 0, or with min:/max:)");
       for (auto k = spec.begin(); k != spec.end(); ++k) {
         std::string key = k->first.as<std::string>();
-        if (key != "expr" && key != "min" && key != "max" && key != "penalty" && key != "epsilon" && key != "tolerance")
+        if (key != "expr" && key != "min" && key != "max" && key != "penalty" && key != "epsilon" && key != "tolerance" &&
+            key != "smoothing")
           reader.Fail(k->first, "unknown key '" + key + "' in constraint '" + name + "'" +
-                                    DidYouMean(key, {"expr", "min", "max", "penalty", "epsilon", "tolerance"}));
+                                    DidYouMean(key, {"expr", "min", "max", "penalty", "epsilon", "tolerance", "smoothing"}));
       }
       std::string family = spec["penalty"] ? reader.Scalar(spec["penalty"], "penalty") : "exterior";
       if (family != "exterior" && family != "log_barrier")
         reader.Fail(spec["penalty"], "unknown penalty family '" + family + "' for a path constraint" +
                                          DidYouMean(family, {"exterior", "log_barrier"}) + " (known: exterior, log_barrier)");
+      if (spec["smoothing"] && family != "exterior")
+        reader.Fail(spec["smoothing"], "smoothing is an option of the exterior penalty, not of " + family);
       ex e = parse(spec["expr"], "constraint '" + name + "'");
       if (depends_on_any(e, ocp.xdot) >= 0) reader.Fail(spec["expr"], "constraint '" + name + "' cannot contain der()");
       double eps = spec["epsilon"] ? reader.Number(spec["epsilon"], "epsilon") : 1e-3;
@@ -848,12 +852,18 @@ Ocp ParseModelSections(const std::string& path) {
       reader.Declare(it->first, name, "constraint");
       ex ceps = add_constant(it->first, name + "_epsilon", eps, COSTATE_CONSTANT_PENALTY);
       ex ctol = add_constant(it->first, name + "_tolerance", tol, COSTATE_CONSTANT_PENALTY);
+      ex csmooth;
+      if (family == "exterior") {
+        const double smooth = spec["smoothing"] ? reader.Number(spec["smoothing"], "smoothing") : 0.05;
+        if (!(smooth > 0)) reader.Fail(spec["smoothing"], "smoothing must be positive");
+        csmooth = add_constant(it->first, name + "_smoothing", smooth, COSTATE_CONSTANT_PENALTY);
+      }
       std::vector<ex> sides;
       if (!spec["min"] && !spec["max"]) sides.push_back(e);
       if (spec["max"]) sides.push_back(e - parse(spec["max"], "the upper limit of '" + name + "'"));
       if (spec["min"]) sides.push_back(parse(spec["min"], "the lower limit of '" + name + "'") - e);
       for (const ex& side : sides) {
-        const ex P = family == "exterior" ? ExteriorPenalty(side, ceps, ctol) : LogBarrier(side, ceps, ctol);
+        const ex P = family == "exterior" ? ExteriorPenalty(side, ceps, ctol, csmooth) : LogBarrier(side, ceps, ctol);
         penalty += P;
         if (depends_on_any(P, ocp.u) < 0) state_penalty += P;
       }

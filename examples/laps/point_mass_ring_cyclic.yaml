@@ -101,24 +101,23 @@ mesh: {intervals: 500}                    # tests and quick runs; the full lap: 
 # solve the periodic lap, every parameter variation of tests/laps and the nine circuits of
 # ../shared/tracks):
 #  1. at s = 0 the problem is to follow the centre line at the quasi-steady speed (the start is its
-#     solution but for the rate limits); the lap-time weight rises to 1 while the tracking weight falls
-#     geometrically to 1e-6. The penalties are loose (tolerances 1: the friction circle may be
-#     exceeded by 40 % before its penalty reaches epsilon, the road edge by 1 m), so these solves,
-#     which move the line by metres and the speed by tens of m/s, meet few kinks of a penalty
-#     switching on or off;
-#  2. the tracking term goes, the penalties tighten to their final tolerances (geometrically, 1 to
-#     1e-2: the constraints become active where the lap needs them);
-#  3. the rate barriers sharpen (epsilon 1e-2 -> 1e-3) in one solve.
-# The tolerances of phase 1 decide the cost (examples/laps/README.md, "Continuation"): from the
-# naive start (centre line at 20 m/s), 0.1 as in earlier versions takes 1129 Newton iterations at
-# 3000 intervals, 994 of them in phase 1; 1 takes 358; from the quasi-steady start 1 takes 271.
+#     solution but for the rate limits); the lap-time weight rises to 1 while the tracking weight
+#     falls geometrically to 1e-6, in two steps. The penalties are loose and smooth: tolerances 1
+#     (the friction circle may be exceeded by 40 % before its penalty reaches epsilon, the road edge
+#     by 1 m) and the exterior penalties' bends 2 tolerances wide instead of 1/20 (`smoothing`,
+#     docs/model-format.md), so these solves, which move the line by metres and the speed by tens
+#     of m/s, meet no kink of a penalty switching on or off;
+#  2. everything sharpens to its final value together, geometrically: the tracking term goes, the
+#     tolerances 1 -> 1e-2, the bends 2 -> 1/20 (the constraints become active where the lap needs
+#     them), the rate barriers epsilon 1e-2 -> 1e-3.
+# The penalties' shape decides the cost (examples/laps/README.md, "Continuation"): at 1000
+# intervals from this start, 210 Newton iterations with the default bends and a third phase for
+# the rate barriers, 89 so; at 3000 intervals 269 and 113.
 # A constant keeps its value from phase to phase; the file's values are the final ones, so phase 1
 # states the loose values it starts from.
 continuation:
   - name: leave the centre line
-    blend: {w_time: [0, 1], w_track: [1e-2, 1e-6], friction_tolerance: [1, 1], engine_tolerance: [1, 1], road_tolerance: [1, 1], jx_epsilon: [1e-2, 1e-2], jy_epsilon: [1e-2, 1e-2]}
-  - name: tighten the penalties
-    blend: {w_track: [1e-6, 0], friction_tolerance: [1, 1e-2], engine_tolerance: [1, 1e-2], road_tolerance: [1, 0.01]}
-  - name: sharpen the force rates
-    step: 1
-    blend: {jx_epsilon: [1e-2, 1e-3], jy_epsilon: [1e-2, 1e-3]}
+    step: 0.5
+    blend: {w_time: [0, 1], w_track: [1e-2, 1e-6], friction_tolerance: [1, 1], engine_tolerance: [1, 1], road_tolerance: [1, 1], friction_smoothing: [2, 2], engine_smoothing: [2, 2], road_smoothing: [2, 2], jx_epsilon: [1e-2, 1e-2], jy_epsilon: [1e-2, 1e-2]}
+  - name: sharpen the penalties
+    blend: {w_track: [1e-6, 0], friction_tolerance: [1, 1e-2], engine_tolerance: [1, 1e-2], road_tolerance: [1, 0.01], friction_smoothing: [2, 0.05], engine_smoothing: [2, 0.05], road_smoothing: [2, 0.05], jx_epsilon: [1e-2, 1e-3], jy_epsilon: [1e-2, 1e-3]}

@@ -522,7 +522,7 @@ boundary: {initial: {x: 0}}
   CHECK(o.u_guess[0].is_equal(1));
 }
 
-TEST_CASE("path constraints: exterior penalty (min/max sides) and log barrier", "[symbolic]") {
+TEST_CASE("path constraints: exterior penalty (min/max sides, its bend) and log barrier", "[symbolic]") {
   TempDir dir;
   Ocp o = Derived(dir.Write("m.yaml", R"(name: pc
 domain: [0, 1]
@@ -533,24 +533,35 @@ dynamics: {ode: {x: u, y: x}}
 cost: {lagrange: u^2}
 constraints:
   band: {expr: x + y, min: lo, max: 2, penalty: exterior, epsilon: 0.1, tolerance: 0.01}
+  soft: {expr: x - 5, epsilon: 0.2, tolerance: 0.3, smoothing: 1.5}
   wall: {expr: y - 3, penalty: log_barrier, epsilon: 1e-4, tolerance: 0.5}
 boundary: {initial: {x: 0, y: 0}}
 )"));
   const ex x = X(o, "x"), y = X(o, "y"), u = U(o, "u"), lo = C(o, "lo");
-  const ex be = C(o, "band_epsilon"), bt = C(o, "band_tolerance"), we = C(o, "wall_epsilon"), wt = C(o, "wall_tolerance");
-  auto pos = [](const ex& s) { return (s + GiNaC::sqrt(s * s + GiNaC::numeric(1, 400))) / 2; };
-  const ex ext_hi = be * GiNaC::pow(pos((x + y - 2) / bt), 2);
-  const ex ext_lo = be * GiNaC::pow(pos((lo - x - y) / bt), 2);
+  const ex be = C(o, "band_epsilon"), bt = C(o, "band_tolerance"), bh = C(o, "band_smoothing");
+  const ex se = C(o, "soft_epsilon"), st = C(o, "soft_tolerance"), sh = C(o, "soft_smoothing");
+  const ex we = C(o, "wall_epsilon"), wt = C(o, "wall_tolerance");
+  // pos(s) = (s + sqrt(s^2 + h^2)) / 2, the bend h tolerances wide.
+  auto pos = [](const ex& s, const ex& h) { return (s + GiNaC::sqrt(s * s + h * h)) / 2; };
+  const ex ext_hi = be * GiNaC::pow(pos((x + y - 2) / bt, bh), 2);
+  const ex ext_lo = be * GiNaC::pow(pos((lo - x - y) / bt, bh), 2);
+  const ex soft = se * GiNaC::pow(pos((x - 5) / st, sh), 2);
   const ex barrier = -we * GiNaC::log(-(y - 3) / wt);
-  CHECK_SAME(o, o.penalty, ext_hi + ext_lo + barrier);
-  CHECK_SAME(o, o.lagrange, u * u + ext_hi + ext_lo + barrier);
+  CHECK_SAME(o, o.penalty, ext_hi + ext_lo + soft + barrier);
+  CHECK_SAME(o, o.lagrange, u * u + ext_hi + ext_lo + soft + barrier);
   // b = -(u, x): grad_x H = dP/dx - lambda_y, grad_y H = dP/dy.
-  CHECK_SAME(o, o.n_vec[0], (ext_hi + ext_lo + barrier).diff(X(o, "x")) - Lam(o, "y"));
+  CHECK_SAME(o, o.n_vec[0], (ext_hi + ext_lo + soft + barrier).diff(X(o, "x")) - Lam(o, "y"));
   CHECK_SAME(o, o.n_vec[1], (ext_hi + ext_lo + barrier).diff(X(o, "y")));
-  // The generated constants and their kinds.
-  for (const std::string c : {"band_epsilon", "band_tolerance", "wall_epsilon", "wall_tolerance"})
-    CHECK(o.constant_kinds[std::find(o.constant_names.begin(), o.constant_names.end(), c) - o.constant_names.begin()] ==
-          COSTATE_CONSTANT_PENALTY);
+  // The generated constants, their kinds and values: the bend 1/20 unless given; none for a barrier.
+  auto index = [&](const std::string& c) {
+    return std::find(o.constant_names.begin(), o.constant_names.end(), c) - o.constant_names.begin();
+  };
+  for (const std::string c : {"band_epsilon", "band_tolerance", "band_smoothing", "soft_smoothing", "wall_epsilon",
+                              "wall_tolerance"})
+    CHECK(o.constant_kinds[index(c)] == COSTATE_CONSTANT_PENALTY);
+  CHECK(o.constant_defaults[index("band_smoothing")] == 0.05);
+  CHECK(o.constant_defaults[index("soft_smoothing")] == 1.5);
+  CHECK(index("wall_smoothing") == static_cast<long>(o.constant_names.size()));
   // Control only in u^2: still closed form.
   CHECK(o.control_mode == ControlMode::kClosedForm);
   CHECK_SAME(o, o.u_closed[0], Lam(o, "x") / 2);

@@ -188,6 +188,15 @@ TEST_CASE("error: unknown penalty family", "[symbolic]") {
                     "7:41: error: unknown penalty family 'barrier' for a path constraint (known: exterior, log_barrier)");
 }
 
+TEST_CASE("error: the smoothing of a penalty", "[symbolic]") {
+  CHECK_MODEL_ERROR(kHead + kOde + kCost + "constraints: {c: {expr: x - 1, smoothing: 0}}\n",
+                    "7:43: error: smoothing must be positive");
+  CHECK_MODEL_ERROR(kHead + kOde + kCost + "constraints: {c: {expr: x - 1, penalty: log_barrier, smoothing: 0.5}}\n",
+                    "7:65: error: smoothing is an option of the exterior penalty, not of log_barrier");
+  CHECK_MODEL_ERROR(kHead + kOde + kCost + "constraints: {c: {expr: x - 1, smooth: 0.5}}\n",
+                    "7:32: error: unknown key 'smooth' in constraint 'c'");
+}
+
 TEST_CASE("error: unknown section, with a suggestion", "[symbolic]") {
   CHECK_MODEL_ERROR(kHead + kOde + kCost + "boundry: {initial: {x: 0}}\n",
                     "7:1: error: unknown section 'boundry' (did you mean 'boundary'?)");
