@@ -35,8 +35,11 @@
 # examples/laps/README.md); the tolerances tighten to 0.1; then the tyres become the magic formula
 # (tyre_mf 0 -> 1: the formula saturates, so from a poor start, or with penalties loose enough to
 # let the slips pass the peak, Newton meets slips where dFy/da changes sign); then the penalties
-# tighten and the rate barriers sharpen. 625 Newton iterations at 1000 intervals, 801 with the
-# tolerances at 0.1 from the start.
+# tighten and the rate barriers sharpen. Until the formula is in, the exterior penalties' bends are
+# 2 tolerances wide (`smoothing: 2` instead of the default 1/20: no kink where a constraint switches
+# on), then they narrow in a phase of their own, before the tolerances (narrowing them while the
+# tolerances tighten stalls at 0.7 of that phase). 300 Newton iterations at 1000 intervals (618 with
+# the default bends, 801 with the tolerances at 0.1 from the start).
 name: car_ring
 independent: s
 domain: [0, L]
@@ -110,12 +113,13 @@ guess:
 mesh: {intervals: 1500}
 continuation:   # open lap
   - name: leave the centre line   # open lap
-    blend: {tyre_mf: [0, 0], w_time: [0, 1], w_track: [1e-2, 1e-6], adherence_front_tolerance: [1, 1], adherence_rear_tolerance: [1, 1], engine_tolerance: [1, 1], road_tolerance: [1, 1], jdelta_epsilon: [1e-2, 1e-2], jF_epsilon: [1e-2, 1e-2]}   # open lap
+    step: 0.5   # open lap
+    blend: {tyre_mf: [0, 0], w_time: [0, 1], w_track: [1e-2, 1e-6], adherence_front_tolerance: [1, 1], adherence_rear_tolerance: [1, 1], engine_tolerance: [1, 1], road_tolerance: [1, 1], jdelta_epsilon: [1e-2, 1e-2], jF_epsilon: [1e-2, 1e-2], adherence_front_smoothing: [2, 2], adherence_rear_smoothing: [2, 2], engine_smoothing: [2, 2], steering_smoothing: [2, 2], road_smoothing: [2, 2]}   # open lap
   - name: tighten to 0.1   # open lap
-    blend: {adherence_front_tolerance: [1, 0.1], adherence_rear_tolerance: [1, 0.1], engine_tolerance: [1, 0.1], road_tolerance: [1, 0.1]}   # open lap
+    blend: {adherence_front_tolerance: [1, 0.1], adherence_rear_tolerance: [1, 0.1], engine_tolerance: [1, 0.1], road_tolerance: [1, 0.1], adherence_front_smoothing: [2, 2], adherence_rear_smoothing: [2, 2], engine_smoothing: [2, 2], steering_smoothing: [2, 2], road_smoothing: [2, 2]}   # open lap
   - name: magic-formula tyres   # open lap
-    blend: {tyre_mf: [0, 1]}   # open lap
+    blend: {tyre_mf: [0, 1], adherence_front_smoothing: [2, 2], adherence_rear_smoothing: [2, 2], engine_smoothing: [2, 2], steering_smoothing: [2, 2], road_smoothing: [2, 2]}   # open lap
+  - name: sharpen the bends   # open lap
+    blend: {adherence_front_smoothing: [2, 0.05], adherence_rear_smoothing: [2, 0.05], engine_smoothing: [2, 0.05], steering_smoothing: [2, 0.05], road_smoothing: [2, 0.05]}   # open lap
   - name: tighten the penalties   # open lap
-    blend: {w_track: [1e-6, 0], adherence_front_tolerance: [0.1, 1e-2], adherence_rear_tolerance: [0.1, 1e-2], engine_tolerance: [0.1, 1e-2], road_tolerance: [0.1, 0.01]}   # open lap
-  - name: sharpen the rates   # open lap
-    blend: {jdelta_epsilon: [1e-2, 1e-3], jF_epsilon: [1e-2, 1e-3]}   # open lap
+    blend: {w_track: [1e-6, 0], adherence_front_tolerance: [0.1, 1e-2], adherence_rear_tolerance: [0.1, 1e-2], engine_tolerance: [0.1, 1e-2], road_tolerance: [0.1, 0.01], jdelta_epsilon: [1e-2, 1e-3], jF_epsilon: [1e-2, 1e-3]}   # open lap

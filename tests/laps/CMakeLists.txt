@@ -17,13 +17,13 @@ set(laps_cli --costate $<TARGET_FILE:costate>)
 add_test(NAME laps_export COMMAND ${COSTATE_LAPS_PYTHON} ${laps_driver} export ${laps_work} ${laps_cli})
 set_tests_properties(laps_export PROPERTIES FIXTURES_SETUP laps_ring LABELS laps)
 
-# The budgets: 269 and 255 Newton iterations measured (examples/laps/README.md), 10 % spare and more.
-add_test(NAME laps_qss_open COMMAND ${COSTATE_LAPS_PYTHON} ${laps_driver} qss ${laps_work} point_mass_ring --mesh 3000 --budget 300 ${laps_cli})
-add_test(NAME laps_qss_cyclic COMMAND ${COSTATE_LAPS_PYTHON} ${laps_driver} qss ${laps_work} point_mass_ring_cyclic --mesh 3000 --budget 300 ${laps_cli})
+# The budgets: 113 and 115 Newton iterations measured (examples/laps/README.md), 10 % spare and more.
+add_test(NAME laps_qss_open COMMAND ${COSTATE_LAPS_PYTHON} ${laps_driver} qss ${laps_work} point_mass_ring --mesh 3000 --budget 130 ${laps_cli})
+add_test(NAME laps_qss_cyclic COMMAND ${COSTATE_LAPS_PYTHON} ${laps_driver} qss ${laps_work} point_mass_ring_cyclic --mesh 3000 --budget 130 ${laps_cli})
 # The point mass on the nine circuits of ../shared/tracks/tumftm (skipped without ../shared), open
-# and periodic at 1000 intervals, each in at most 300 iterations (213 to 274 measured).
+# and periodic at 1000 intervals, each in at most 130 iterations (90 to 113 measured).
 add_test(NAME laps_circuits COMMAND ${COSTATE_LAPS_PYTHON} ${laps_driver} circuits ${laps_work} point_mass_ring
-  --tracks ${PROJECT_SOURCE_DIR}/../shared/tracks/tumftm --mesh 1000 --budget 300 ${laps_cli})
+  --tracks ${PROJECT_SOURCE_DIR}/../shared/tracks/tumftm --mesh 1000 --budget 130 ${laps_cli})
 set_tests_properties(laps_circuits PROPERTIES LABELS "laps;slow" SKIP_RETURN_CODE 77 TIMEOUT 1800)
 add_test(NAME laps_ordering COMMAND ${COSTATE_LAPS_PYTHON} ${laps_driver} ordering ${laps_work} point_mass_ring --mesh 500 ${laps_cli})
 add_test(NAME laps_sensitivity COMMAND ${COSTATE_LAPS_PYTHON} ${laps_driver} sensitivity ${laps_work} point_mass_ring --mesh 500 ${laps_cli})
@@ -49,9 +49,9 @@ set_tests_properties(motorcycle_u_curve PROPERTIES LABELS "laps;slow" TIMEOUT 60
 # the open lap from the naive start through the model's continuation, then the periodic lap from it,
 # both to the scaled residual 1e-10 and passing costate verify --direct; the car also faster with more grip and more power (each from the
 # naive start) and not faster than the point mass of the same car data (its periodic lap).
-# Budgets of the open laps: 664 (car) and 480 (motorcycle) Newton iterations measured, 10 % spare.
+# Budgets of the open laps: 283 (car) and 214 (motorcycle) Newton iterations measured, 10 % spare.
 add_test(NAME laps_car COMMAND ${COSTATE_LAPS_PYTHON} ${laps_driver} vehicle ${laps_work} car/ring --mesh 1500
-  --faster mu=1.05 P=253000 --point-mass --budget 730 ${laps_cli})
+  --faster mu=1.05 P=253000 --point-mass --budget 320 ${laps_cli})
 add_test(NAME laps_motorcycle COMMAND ${COSTATE_LAPS_PYTHON} ${laps_driver} vehicle ${laps_work} motorcycle/ring --mesh 1500
-  --budget 530 ${laps_cli})
+  --budget 240 ${laps_cli})
 set_tests_properties(laps_car laps_motorcycle PROPERTIES FIXTURES_REQUIRED laps_ring LABELS "laps;slow" TIMEOUT 1800)
