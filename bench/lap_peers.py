@@ -1,8 +1,8 @@
 #!/usr/bin/python3
 """The laps and their peers side by side (issue 13): for each lap model on the embedded circuit and,
 when ../shared/tracks/tumftm/Catalunya.csv is there, on Catalunya (--set L=, nothing else per track),
-the same model file, mesh and start (the model's guess: the quasi-steady speed for the point mass,
-the naive start for the vehicles) solved by
+the same model file, mesh and start (the model's guess: the quasi-steady speed for the point mass and
+the car, the naive start for the motorcycle) solved by
 
   newton          costate's affine-invariant Newton through the model's continuation (the default)
   kinsol          SUNDIALS KINSOL (line search) on the same residuals and continuation
@@ -34,7 +34,7 @@ BACKENDS = {'newton': ['--solver', 'newton'], 'kinsol': ['--solver', 'kinsol'], 
 
 
 # The quasi-steady start of the models that read it (costate track export --qss: mu g, P/m, cD/m).
-QSS = {'point_mass': ['grip=9.81', 'power=191.667', 'drag=6.25e-4']}
+QSS = {'point_mass': ['grip=9.81', 'power=191.667', 'drag=6.25e-4'], 'car': ['grip=8.83', 'power=191.667', 'drag=6.25e-4']}
 
 
 def export(costate, source, out, model):

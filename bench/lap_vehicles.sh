@@ -23,12 +23,14 @@ vehicles=("$@")
 [ ${#vehicles[@]} -gt 0 ] || vehicles=(motorcycle car)
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
-"$costate" track export embedded:costate_ring -o "$out/ring" > /dev/null
+# The car starts from the quasi-steady speed (its grip, P/m, cD/m; the motorcycle reads only the road)
+qss=(--qss grip=8.83 --qss power=191.667 --qss drag=6.25e-4)
+"$costate" track export embedded:costate_ring -o "$out/ring" "${qss[@]}" > /dev/null
 echo "vehicle laps, $intervals intervals, $(nproc) cores, load $(cut -d' ' -f1-3 /proc/loadavg)"
 tracks=(ring)
 catalunya=../shared/tracks/tumftm/Catalunya.csv
 if [ -f "$catalunya" ]; then
-  "$costate" track export "$catalunya" -o "$out/catalunya" > /dev/null
+  "$costate" track export "$catalunya" -o "$out/catalunya" "${qss[@]}" > /dev/null
   tracks+=(catalunya)
 fi
 report() {  # OUTDIR LABEL START END
@@ -56,7 +58,7 @@ PY
 for vehicle in "${vehicles[@]}"; do
   for track in "${tracks[@]}"; do
     road="$out/$track"
-    args=(--data kappa="$road/kappa.csv" --data wL="$road/wL.csv" --data wR="$road/wR.csv" --mesh "$intervals" --quiet --force)
+    args=(--data "$road" --mesh "$intervals" --quiet --force)
     [ "$track" = ring ] || args+=(--set L="$(tail -n 1 "$road/kappa.csv" | cut -d, -f1)")
     for lap in open periodic; do
       if [ $lap = open ]; then file=examples/$vehicle/ring.yaml; dir="$out/${vehicle}_$track"; extra=()

@@ -3,9 +3,8 @@
 # model with the periodic lap (only the lines marked "# open lap" / "# periodic lap" differ; a test
 # checks that). Any other road: --set L=<its length> (costate track export prints it).
 #
-#   costate track export embedded:costate_ring -o ring
-#   costate solve examples/car/ring.yaml --data kappa=ring/kappa.csv --data wL=ring/wL.csv \
-#       --data wR=ring/wR.csv -o out/car_ring
+#   costate track export embedded:costate_ring -o ring --qss grip=8.83 --qss power=191.667 --qss drag=6.25e-4
+#   costate solve examples/car/ring.yaml --data ring -o out/car_ring
 #
 # Model, in the road's curvilinear coordinates (method.md section 8; written like
 # examples/motorcycle/ring.yaml without roll): lateral offset n (to the left), heading alpha relative to
@@ -29,7 +28,8 @@
 # Not used: its downforce, drive- and brake-force limits, rolling resistance. Assumed here: steering
 # rate <= 1 rad/s, |Fx'| <= 50 kN/s, 0.8 m margin to the edges (half the 1.6 m track).
 #
-# Continuation (from the naive start: centre line, u = u0): with linear tyres of the formula's slope at
+# Continuation (from the centre line at the quasi-steady speed: feasible on any road; at a constant
+# 30 m/s the first solve fails on Catalunya once the bends are wide): with linear tyres of the formula's slope at
 # zero slip (tyre_mf = 0: Fy = D B C a) the car first tracks the centre line, then trades tracking for
 # lap time with loose penalties (tolerances 1: few penalties switch on or off while the line moves,
 # examples/laps/README.md); the tolerances tighten to 0.1; then the tyres become the magic formula
@@ -38,8 +38,8 @@
 # tighten and the rate barriers sharpen. Until the formula is in, the exterior penalties' bends are
 # 2 tolerances wide (`smoothing: 2` instead of the default 1/20: no kink where a constraint switches
 # on), then they narrow in a phase of their own, before the tolerances (narrowing them while the
-# tolerances tighten stalls at 0.7 of that phase). 300 Newton iterations at 1000 intervals (618 with
-# the default bends, 801 with the tolerances at 0.1 from the start).
+# tolerances tighten stalls at 0.7 of that phase). 274 Newton iterations at 1000 intervals (300 from
+# a constant 30 m/s, 618 with the default bends, 801 with the tolerances at 0.1 from the start).
 name: car_ring
 independent: s
 domain: [0, L]
@@ -67,9 +67,11 @@ constants:
   tyre_mf: 1      # 1: the magic formula; 0: linear tyres of the same slope at zero slip (continuation)
   w_time: 1
   w_track: 0
-  u_ref: 20
+  u_ref: 20      # m/s, the speed scale of the tracking term
   n_ref: 1
-data: [kappa, wL, wR]
+# the road and its quasi-steady speed (costate track export --qss grip=8.83 --qss power=191.667
+# --qss drag=6.25e-4: 0.9 mu g, the formula's peak at the static axle loads; P/m; cD/m)
+data: [kappa, wL, wR, V_qss, ax_qss, ay_qss]
 states: [n, alpha, u, v, Omega, delta, Fx]
 controls: [jdelta, jF]
 definitions:
@@ -96,7 +98,7 @@ dynamics:
     - der(Fx) - Fx_rate*jF/sdot
 cost:
   constraints_at_ends: 1   # m: a free end node obeys the constraints too (seed paper, section 3)   # open lap
-  lagrange: w_time/sdot + w_track*((n/n_ref)^2 + ((u - u_ref)/u_ref)^2)
+  lagrange: w_time/sdot + w_track*((n/n_ref)^2 + ((u - V_qss(s))/u_ref)^2)
 controls_bounds:
   jdelta: {min: -1, max: 1, penalty: cos_log, epsilon: 1e-3, tolerance: 1e-2}
   jF: {min: -1, max: 1, penalty: cos_log, epsilon: 1e-3, tolerance: 1e-2}
@@ -109,7 +111,10 @@ constraints:
 boundary:
   initial: {n: 0, alpha: 0, u: u0, v: 0, Omega: 0, delta: 0, Fx: cD*u0^2}   # open lap
 guess:
-  states: {u: 30, Fx: cD*30^2}
+  # the centre line at the quasi-steady speed, in the steady turn of linear tyres: both axles at
+  # the slip a_s = ay/(0.9 mu g B C) (so delta = (lf + lr) kappa, v = u (lr kappa - a_s)), yaw rate
+  # u kappa, the drive force of the speed profile with its drag
+  states: {u: V_qss(s), v: V_qss(s)*(lr*kappa(s) - ay_qss(s)/(0.9*mu*g*B*C)), Omega: V_qss(s)*kappa(s), delta: (lf + lr)*kappa(s), Fx: m*ax_qss(s) + cD*V_qss(s)^2}
 mesh: {intervals: 1500}
 continuation:   # open lap
   - name: leave the centre line   # open lap

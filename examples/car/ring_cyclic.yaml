@@ -70,9 +70,11 @@ constants:
   tyre_mf: 1      # 1: the magic formula; 0: linear tyres of the same slope at zero slip (continuation)
   w_time: 1
   w_track: 0
-  u_ref: 20
+  u_ref: 20      # m/s, the speed scale of the tracking term
   n_ref: 1
-data: [kappa, wL, wR]
+# the road and its quasi-steady speed (costate track export --qss grip=8.83 --qss power=191.667
+# --qss drag=6.25e-4: 0.9 mu g, the formula's peak at the static axle loads; P/m; cD/m)
+data: [kappa, wL, wR, V_qss, ax_qss, ay_qss]
 states: [n, alpha, u, v, Omega, delta, Fx]
 controls: [jdelta, jF]
 definitions:
@@ -98,7 +100,7 @@ dynamics:
     - der(delta) - delta_rate*jdelta/sdot
     - der(Fx) - Fx_rate*jF/sdot
 cost:
-  lagrange: w_time/sdot + w_track*((n/n_ref)^2 + ((u - u_ref)/u_ref)^2)
+  lagrange: w_time/sdot + w_track*((n/n_ref)^2 + ((u - V_qss(s))/u_ref)^2)
 controls_bounds:
   jdelta: {min: -1, max: 1, penalty: cos_log, epsilon: 1e-3, tolerance: 1e-2}
   jF: {min: -1, max: 1, penalty: cos_log, epsilon: 1e-3, tolerance: 1e-2}
@@ -111,7 +113,10 @@ constraints:
 boundary:
   cyclic: [n, alpha, u, v, Omega, delta, Fx]   # periodic lap
 guess:
-  states: {u: 30, Fx: cD*30^2}
+  # the centre line at the quasi-steady speed, in the steady turn of linear tyres: both axles at
+  # the slip a_s = ay/(0.9 mu g B C) (so delta = (lf + lr) kappa, v = u (lr kappa - a_s)), yaw rate
+  # u kappa, the drive force of the speed profile with its drag
+  states: {u: V_qss(s), v: V_qss(s)*(lr*kappa(s) - ay_qss(s)/(0.9*mu*g*B*C)), Omega: V_qss(s)*kappa(s), delta: (lf + lr)*kappa(s), Fx: m*ax_qss(s) + cD*V_qss(s)^2}
 mesh: {intervals: 1500}
 continuation:   # periodic lap
   # from the open lap's solution (--guess): the penalties loosened, then tightened again   # periodic lap

@@ -33,7 +33,8 @@ ROOT = os.path.dirname(os.path.dirname(HERE))
 TRACK = os.path.join(ROOT, 'examples', 'tracks', 'costate_ring.yaml')
 # The limits of the quasi-steady start (costate track export --qss) of the models that read it, by
 # the folder of their model files: mu g, P/m, cD/m as in each file's header.
-QSS_LIMITS = {'laps': ['grip=9.81', 'power=191.667', 'drag=6.25e-4']}
+QSS_LIMITS = {'laps': ['grip=9.81', 'power=191.667', 'drag=6.25e-4'],
+              'car': ['grip=8.83', 'power=191.667', 'drag=6.25e-4']}
 
 
 def vehicle(name):
