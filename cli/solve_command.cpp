@@ -471,6 +471,20 @@ int Solve(const std::vector<std::string>& raw_args) {
   backend->SetLog(&log, args.trace ? 2 : 1);
   SolveResult last;
   last.backend = backend->Name();
+  // Where the time of the whole run went (every solve of every start and continuation step; the
+  // backend's details name the linear-algebra parts where it has them).
+  struct RunTimings {
+    double evaluation = 0.0, solver = 0.0, factorisation = 0.0, linear_solve = 0.0;
+  } run_timings;
+  auto solve_once = [&](std::vector<double>* zs) {
+    last = backend->Solve(*disc, zs);
+    run_timings.evaluation += last.timings.evaluation;
+    run_timings.solver += last.timings.solver;
+    for (const auto& [name, value] : last.details) {
+      if (name == "factorisation_seconds") run_timings.factorisation += value;
+      if (name == "linear_solve_seconds") run_timings.linear_solve += value;
+    }
+  };
 
   std::vector<ContinuationPhase> phases;
   if (!args.continuation.empty()) {
@@ -519,7 +533,7 @@ int Solve(const std::vector<std::string>& raw_args) {
         }
       };
       callbacks.solve_from = [&](std::vector<double>* zs) {
-        last = backend->Solve(*disc, zs);
+        solve_once(zs);
         SolveOutcome outcome;
         outcome.converged = last.Converged();
         outcome.iterations = last.iterations;
@@ -531,7 +545,7 @@ int Solve(const std::vector<std::string>& raw_args) {
       message = continuation.Completed() ? last.message : continuation.message;
       iterations += continuation.total_iterations;
     } else {
-      last = backend->Solve(*disc, zz);
+      solve_once(zz);
       converged = last.Converged();
       message = last.message;
       iterations += last.iterations;
@@ -738,7 +752,8 @@ int Solve(const std::vector<std::string>& raw_args) {
   j.EndObject();
   j.BeginObject("timings_seconds").Field("setup", setup_seconds).Field("generate", build.generate_seconds)
       .Field("compile", build.compile_seconds).Field("solve", solve_seconds)
-      .Field("evaluation", last.timings.evaluation).Field("solver", last.timings.solver).EndObject();
+      .Field("evaluation", run_timings.evaluation).Field("solver", run_timings.solver)
+      .Field("factorisation", run_timings.factorisation).Field("linear_solve", run_timings.linear_solve).EndObject();
   // Peak resident memory of this process (the compiler runs as a child and is not counted).
   struct rusage usage {};
   getrusage(RUSAGE_SELF, &usage);

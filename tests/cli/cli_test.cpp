@@ -89,6 +89,21 @@ TEST_CASE("solve: converged run writes solution, midpoints, summary and log (exi
   const double peak_mb = std::stod(summary.substr(at + key.size()));
   CHECK(peak_mb > 5.0);
   CHECK(peak_mb < 4096.0);
+  // Where the solve's time went, summed over every solve of the run: the Newton's factorisations
+  // and triangular solves are parts of the time outside the evaluation.
+  auto seconds = [&](const std::string& name) {
+    const std::string field = "\"" + name + "\": ";
+    const size_t timings = summary.find("\"timings_seconds\"");
+    REQUIRE(timings != std::string::npos);
+    const size_t where = summary.find(field, timings);
+    REQUIRE(where != std::string::npos);
+    return std::stod(summary.substr(where + field.size()));
+  };
+  CHECK(seconds("evaluation") > 0.0);
+  CHECK(seconds("factorisation") > 0.0);
+  CHECK(seconds("linear_solve") > 0.0);
+  CHECK(seconds("factorisation") + seconds("linear_solve") <= seconds("solver"));
+  CHECK(seconds("evaluation") + seconds("solver") <= seconds("solve"));
 
   SECTION("an existing OUTDIR is not overwritten without --force (exit 2), and is with it") {
     Run again = Costate("solve " + Example("dadebo") + " -o " + Out("dadebo") + " --quiet");
