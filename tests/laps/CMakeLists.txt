@@ -1,5 +1,5 @@
 # The lap models of examples/laps/, examples/car/ and examples/motorcycle/ end to end (label laps): costate_ring exported by
-# `costate track export`, solved from the naive start through the models' continuation, then
+# `costate track export`, solved from the models' own starts (the guess: centre line, a quasi-steady or constant speed) through the models' continuation, then
 #   laps_qss_open / laps_qss_cyclic   an independent quasi-steady lap along the optimal line (3000 intervals)
 #   laps_ordering                     more grip / power never slower, more mass / drag never faster (500)
 #   laps_sensitivity                  summary.json's dJ/dc for m, P, mu against central differences (500)
@@ -46,9 +46,9 @@ add_test(NAME motorcycle_u_curve COMMAND ${COSTATE_LAPS_PYTHON} ${PROJECT_SOURCE
 set_tests_properties(motorcycle_u_curve PROPERTIES LABELS "laps;slow" TIMEOUT 600)
 
 # The single-track car and the motorcycle on the embedded circuit (examples/car/, examples/motorcycle/):
-# the open lap from the naive start through the model's continuation, then the periodic lap from it,
+# the open lap from the model's own start through the model's continuation, then the periodic lap from it,
 # both to the scaled residual 1e-10 and passing costate verify --direct; the car also faster with more grip and more power (each from the
-# naive start) and not faster than the point mass of the same car data (its periodic lap).
+# model's own start) and not faster than the point mass of the same car data (its periodic lap).
 # Budgets of the open laps: 271 (car) and 292 (motorcycle) Newton iterations measured, 10 % spare.
 add_test(NAME laps_car COMMAND ${COSTATE_LAPS_PYTHON} ${laps_driver} vehicle ${laps_work} car/ring --mesh 1500
   --faster mu=1.05 P=253000 --point-mass --budget 300 ${laps_cli})

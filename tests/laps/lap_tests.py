@@ -5,17 +5,17 @@
                                                   quasi-steady speed of each vehicle that starts from it into WORK/ring_VEHICLE
   lap_tests.py agree    WORK                      the open and the periodic lap files (point mass, motorcycle, car), the U-curve and the ring motorcycle, are one model each
   lap_tests.py qss      WORK MODEL [--mesh N] [--budget K]
-                                                  solve from the naive start (in at most K Newton iterations),
+                                                  solve from the model's own start (in at most K Newton iterations),
                                                   then qss_check.py (1 %)
   lap_tests.py circuits WORK MODEL --tracks DIR [--mesh N] [--budget K]
                                                   the open lap and the periodic lap (MODEL_cyclic) of every
-                                                  centre-line CSV in DIR, from the naive start, each in at most
+                                                  centre-line CSV in DIR, from the model's own start, each in at most
                                                   K iterations; exit 77 (skipped) when DIR is absent
   lap_tests.py ordering WORK MODEL [--mesh N]      more grip / more power never slower, heavier / more drag never faster
   lap_tests.py sensitivity WORK MODEL [--mesh N]   summary.json's dJ/dc against central differences (1e-3)
   lap_tests.py direct   WORK MODEL [--mesh N]      costate verify --direct (Ipopt on the solve's mesh) passes
   lap_tests.py vehicle  WORK car/ring [--mesh N] [--faster NAME=VALUE ...] [--point-mass] [--budget K]
-                                                  open lap from the naive start (in at most K iterations), periodic lap from it (1e-10),
+                                                  open lap from the model's own start (in at most K iterations), periodic lap from it (1e-10),
                                                   the changes faster, not faster than the point mass
 
 Options: --costate PATH (the CLI), --solver NAME (default newton, the default backend; examples/laps/README.md
@@ -168,7 +168,7 @@ def cmd_ordering(args):
              ('m+10%', ['--set', 'm=1320'], +1), ('cD+10%', ['--set', 'cD=0.825'], +1)]
     times = {}
     failures = []
-    for name, extra, _ in cases:  # every case from the naive start: the continuation is not tuned per case
+    for name, extra, _ in cases:  # every case from the model's own start: the continuation is not tuned per case
         out = os.path.join(base, name.replace('%', 'pc').replace('+', 'plus').replace('-', 'minus'))
         s = lap.solve(out, extra)
         times[name] = lap_time(out, lap.ring)
@@ -274,10 +274,10 @@ def phases(summary):
 
 
 def cmd_vehicle(args):
-    """A vehicle's open lap from the naive start (its continuation), then its periodic lap
+    """A vehicle's open lap from the model's own start (its continuation), then its periodic lap
     (MODEL_cyclic) from the open one (one Newton solve, else its own continuation); both converged to
     the scaled residual 1e-10 and passing costate verify --direct. With --faster
-    NAME=VALUE: the open lap with that constant changed (from the naive start too) is faster. With
+    NAME=VALUE: the open lap with that constant changed (from the model's own start too) is faster. With
     --point-mass: the periodic lap is not faster than the point mass's (examples/laps, same car data)."""
     lap = Lap(args)
     root = os.path.join(args.work, 'vehicle', args.model.replace('/', '_'))
