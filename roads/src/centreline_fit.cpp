@@ -11,6 +11,7 @@
 
 #include "costate/did_you_mean.hpp"
 #include "costate/errors.hpp"
+#include "format.hpp"
 #include "periodic_spline.hpp"
 
 namespace costate {
@@ -52,12 +53,7 @@ std::string Lower(std::string s) {
 // FitCentreline: the largest chord between consecutive points, in median chords.
 constexpr double kMaxChordRatio = 100.0;
 
-std::string Num(double v, int digits = 6) {
-  std::ostringstream o;
-  o.precision(digits);
-  o << v;
-  return o.str();
-}
+std::string Num(double v, int digits = 6) { return roads_detail::Significant(v, digits); }
 
 // A header naming the columns: true with *swap when the left width comes before the right one.
 bool LooksLikeHeader(const std::vector<std::string>& fields, bool* swap) {

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "costate/errors.hpp"
+#include "format.hpp"
 
 namespace costate {
 namespace {
@@ -60,11 +61,7 @@ std::string Fixed(double v, int digits) {
   return o.str();
 }
 
-std::string General(double v, int digits = 3) {
-  std::ostringstream o;
-  o << std::setprecision(digits) << v;
-  return o.str();
-}
+std::string General(double v, int digits = 3) { return roads_detail::Significant(v, digits); }
 
 }  // namespace
 

@@ -11,6 +11,7 @@
 
 #include "costate/did_you_mean.hpp"
 #include "costate/errors.hpp"
+#include "format.hpp"
 
 namespace costate {
 namespace {
@@ -21,12 +22,7 @@ constexpr double kMaxSegmentLength = 1e6;
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kDeg = kPi / 180.0;
 
-std::string Num(double v, int digits = 8) {
-  std::ostringstream o;
-  o.precision(digits);
-  o << v;
-  return o.str();
-}
+std::string Num(double v, int digits = 8) { return roads_detail::Significant(v, digits); }
 
 // Messages "origin:line: ..." (yaml-cpp marks are 0-based).
 struct Context {

@@ -2,9 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
 
 #include "costate/errors.hpp"
+#include "format.hpp"
 
 namespace costate {
 
@@ -13,12 +13,7 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kMaxSubstep = 0.25;  // m: the sub-step of the RK4 passes
 
-std::string Number(double v) {
-  std::ostringstream o;
-  o.precision(10);
-  o << v;
-  return o.str();
-}
+std::string Number(double v) { return roads_detail::Significant(v, 10); }
 
 // The passes in w = V^2 along the given points.
 class Passes {
@@ -159,24 +154,15 @@ SpeedProfile QuasiSteadySpeed(const std::vector<double>& s, const std::vector<do
     profile.speed[i] = std::sqrt(w[i]);
     profile.ay[i] = w[i] * kappa[i];
   }
-  // V dV/ds = (1/2) d(V^2)/ds, by central differences (across the start line of a closed lap).
+  // V dV/ds = (1/2) d(V^2)/ds, by central differences: one-sided at the ends of an open lap, across
+  // the start line of a closed one (point n is point 0).
+  auto distance = [&](int from, int to) {  // along the lap; across the start line when to < from
+    return from < to ? s[to] - s[from] : (s[n] - s[from]) + (s[to] - s[0]);
+  };
   for (int i = 0; i <= n; ++i) {
-    int before = i - 1, after = i + 1;
-    double span = 0.0;
-    if (i == 0 || i == n) {
-      if (closed) {
-        before = n - 1;
-        after = 1;
-        span = (s[n] - s[n - 1]) + (s[1] - s[0]);
-      } else {
-        before = i == 0 ? 0 : n - 1;
-        after = i == 0 ? 1 : n;
-        span = s[after] - s[before];
-      }
-    } else {
-      span = s[after] - s[before];
-    }
-    profile.ax[i] = 0.5 * (w[after] - w[before]) / span;
+    const int before = i > 0 ? i - 1 : closed ? n - 1 : 0;
+    const int after = i < n ? i + 1 : closed ? 1 : n;
+    profile.ax[i] = 0.5 * (w[after] - w[before]) / distance(before, after);
   }
   // The time of an interval on which V^2 is linear in s: 2 h / (V_i + V_{i+1}).
   for (int i = 0; i < n; ++i) {

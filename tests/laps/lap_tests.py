@@ -64,12 +64,18 @@ def run(cmd):
 class Lap:
     def __init__(self, args, road=None):
         self.args = args
-        self.ring = road or ring_folder(args.work, args.model)  # the tables of args.model
-        self.road = road
+        self.road = road  # a folder of tables for every model, else the ring's of each model's vehicle
+
+    def tables(self, model=None):
+        """The folder of tables MODEL (default args.model) reads."""
+        return self.road or ring_folder(self.args.work, model or self.args.model)
+
+    @property
+    def ring(self):
+        return self.tables()
 
     def data(self, model=None):
-        """--data for MODEL (default args.model): the given road folder, else the ring's for its vehicle."""
-        return ['--data', self.road or ring_folder(self.args.work, model or self.args.model)]
+        return ['--data', self.tables(model)]
 
     def verify_direct(self, out, quiet=False):
         """costate verify --direct of the solve in OUT (Ipopt on its mesh): (exit code, output, wall time)."""
