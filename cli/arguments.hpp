@@ -3,7 +3,9 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <optional>
 #include <string>
+#include <utility>
 
 #include "costate/errors.hpp"
 
@@ -15,6 +17,19 @@ inline double ParseNumber(const std::string& text, const std::string& what) {
   const double v = std::strtod(text.c_str(), &end);
   if (text.empty() || *end != '\0' || !std::isfinite(v)) throw InputError(what + ": '" + text + "' is not a number");
   return v;
+}
+
+// NAME=VALUE split at the first '=', both parts non-empty; nothing otherwise.
+inline std::optional<std::pair<std::string, std::string>> SplitNameValue(const std::string& text) {
+  const auto eq = text.find('=');
+  if (eq == std::string::npos || eq == 0 || eq + 1 == text.size()) return std::nullopt;
+  return std::make_pair(text.substr(0, eq), text.substr(eq + 1));
+}
+
+// NAME=VALUE given to `option`, or an InputError "OPTION expects NAME=VALUE, got 'TEXT'".
+inline std::pair<std::string, std::string> SplitAssignment(const std::string& text, const std::string& option) {
+  if (auto split = SplitNameValue(text)) return *split;
+  throw InputError(option + " expects NAME=VALUE, got '" + text + "'");
 }
 
 }  // namespace costate::cli

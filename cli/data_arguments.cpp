@@ -2,6 +2,7 @@
 
 #include <filesystem>
 
+#include "arguments.hpp"
 #include "costate/errors.hpp"
 
 namespace costate::cli {
@@ -11,10 +12,9 @@ namespace fs = std::filesystem;
 DataArgument ParseDataArgument(const std::string& text) {
   std::error_code error;
   if (!text.empty() && fs::is_directory(text, error)) return {"", text};
-  const auto eq = text.find('=');
-  if (eq == std::string::npos || eq == 0 || eq + 1 == text.size())
-    throw InputError("--data expects NAME=FILE or a folder, got '" + text + "'");
-  return {text.substr(0, eq), text.substr(eq + 1)};
+  const auto split = SplitNameValue(text);
+  if (!split) throw InputError("--data expects NAME=FILE or a folder, got '" + text + "'");
+  return {split->first, split->second};
 }
 
 std::map<std::string, DataTable> LoadDataTables(const std::vector<std::string>& names,

@@ -152,13 +152,6 @@ void SetContinuationOption(ContinuationOptions* options, const std::string& name
   if (!options->IsValid(&why)) BadArgument("--continuation-option " + name + "=" + text + ": " + why);
 }
 
-std::pair<std::string, std::string> SplitAssignment(const std::string& text, const std::string& option) {
-  auto eq = text.find('=');
-  if (eq == std::string::npos || eq == 0 || eq + 1 == text.size())
-    BadArgument(option + " expects NAME=VALUE, got '" + text + "'");
-  return {text.substr(0, eq), text.substr(eq + 1)};
-}
-
 SolveArgs ParseSolveArgs(const std::vector<std::string>& args) {
   SolveArgs a;
   for (size_t i = 0; i < args.size(); ++i) {

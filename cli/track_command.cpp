@@ -16,6 +16,7 @@
 #include <optional>
 #include <sstream>
 
+#include "arguments.hpp"
 #include "commands.hpp"
 #include "costate/errors.hpp"
 #include "costate/roads/speed_profile.hpp"
@@ -262,11 +263,8 @@ int Track(const std::vector<std::string>& args) {
       } else if (arg == "--width-cutoff") a.options.fit.width_cutoff = NumberArg(arg, value());
       else if (arg == "--qss") {
         if (!a.qss) a.qss.emplace();
-        const std::string text = value();
-        const auto eq = text.find('=');
-        if (eq == std::string::npos) throw InputError("--qss expects NAME=VALUE, got '" + text + "'");
-        const std::string name = text.substr(0, eq);
-        const double v = NumberArg("--qss " + name, text.substr(eq + 1));
+        const auto [name, number] = SplitAssignment(value(), "--qss");
+        const double v = NumberArg("--qss " + name, number);
         if (name == "grip") a.qss->grip = v;
         else if (name == "power") a.qss->power = v;
         else if (name == "drag") a.qss->drag = v;
