@@ -199,13 +199,14 @@ TEST_CASE("solve: a cached plugin truncated on disk is rebuilt, not loaded (exit
 }
 
 TEST_CASE("solve: SIGTERM during a solve writes the last iterate with status interrupted (exit 1)", "[cli]") {
-  // A lap of the point mass on the embedded circuit: long enough to be interrupted. The plugin is
-  // built first, and the signal is sent once iterations.log shows Newton iterations.
+  // A lap of the point mass on the embedded circuit at 6000 intervals: long enough to be interrupted
+  // (about 4 s on an idle machine; at 1500 intervals the lap now takes about a second). The plugin
+  // is built first, and the signal is sent once iterations.log shows Newton iterations.
   const std::string work = Out("interrupted");
   const std::string lap = PointMassLap(work);
   REQUIRE(Costate("build " + std::string(COSTATE_EXAMPLES_DIR) + "/laps/point_mass_ring.yaml").code == 0);
   const std::string out = work + "/solve";
-  const std::string script = "'" + std::string(COSTATE_EXE) + "' solve " + lap + " --mesh 1500 -o " + out +
+  const std::string script = "'" + std::string(COSTATE_EXE) + "' solve " + lap + " --mesh 6000 -o " + out +
                              " --quiet & pid=$!; for i in $(seq 600); do grep -q '^ *3 ' " + out +
                              "/iterations.log 2>/dev/null && break; sleep 0.1; done; kill -TERM $pid; wait $pid; echo exit=$?";
   std::ofstream(work + "/interrupt.sh") << script << "\n";
@@ -215,11 +216,11 @@ TEST_CASE("solve: SIGTERM during a solve writes the last iterate with status int
   CHECK(run.output.find("costate solve: interrupted: interrupted by a signal (SIGINT or SIGTERM)") != std::string::npos);
   const std::string summary = Slurp(fs::path(out) / "summary.json");
   CHECK(summary.find("\"status\": \"interrupted\"") != std::string::npos);
-  // The last iterate: a complete solution.csv on the 1500 intervals, no temporary files left.
+  // The last iterate: a complete solution.csv on the 6000 intervals, no temporary files left.
   std::ifstream csv(fs::path(out) / "solution.csv");
   int lines = 0;
   for (std::string line; std::getline(csv, line);) ++lines;
-  CHECK(lines == 1 + 1501);
+  CHECK(lines == 1 + 6001);
   for (const auto& entry : fs::directory_iterator(out)) CHECK(entry.path().filename().string().find(".tmp-") == std::string::npos);
 }
 
@@ -241,11 +242,13 @@ TEST_CASE("solve: a mesh the machine cannot hold is refused before allocating, w
 }
 
 TEST_CASE("solve --time-limit ends a long solve cleanly with its last iterate (exit 1)", "[cli]") {
+  // The point-mass lap at 12000 intervals takes about 8 s on an idle machine (at 1500 intervals
+  // it now converges within a second or two, under a 2 s limit).
   const std::string work = Out("time_limit");
-  Run run = Costate("solve " + PointMassLap(work) + " --mesh 1500 --time-limit 2 -o " + work + "/solve --quiet");
+  Run run = Costate("solve " + PointMassLap(work) + " --mesh 12000 --time-limit 1 -o " + work + "/solve --quiet");
   INFO(run.output);
   CHECK(run.code == 1);
-  CHECK(run.output.find("costate solve: time limit reached: the time limit of 2 s was reached after") != std::string::npos);
+  CHECK(run.output.find("costate solve: time limit reached: the time limit of 1 s was reached after") != std::string::npos);
   const std::string summary = Slurp(fs::path(work) / "solve" / "summary.json");
   CHECK(summary.find("\"status\": \"time limit reached\"") != std::string::npos);
   CHECK(fs::file_size(fs::path(work) / "solve" / "solution.csv") > 1000);
