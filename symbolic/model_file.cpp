@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <fstream>
 #include <functional>
+#include <optional>
 #include <set>
 #include <sstream>
 
@@ -299,7 +300,7 @@ using ExpressionParser = std::function<ex(const YAML::Node&, const std::string&)
 void LagrangeEquations(const Reader& reader, Ocp& ocp, const YAML::Node& lag, const GiNaC::symtab& table,
                        const std::vector<std::pair<int, int>>& mechanical, const ConstantAdder& add_constant,
                        const ExpressionParser& parse, Expander& expander, std::vector<ex>& residuals,
-                       std::vector<YAML::Node>& nodes, std::vector<std::string>& names) {
+                       std::vector<YAML::Node>& nodes, std::vector<std::string>& names, std::vector<ex>& holonomic) {
   auto free_of_controls = [&](const ex& e, const YAML::Node& node, const std::string& what) {
     for (int j = 0; j < ocp.m(); ++j)
       if (e.has(ocp.u[j]))
@@ -363,6 +364,7 @@ void LagrangeEquations(const Reader& reader, Ocp& ocp, const YAML::Node& lag, co
       ex ddphi = expander.Der(dphi, cs[c], what).subs(rates);
       constraint_terms.push_back(phi);
       constraint_terms.push_back(alpha * (ddphi + 2 * xi * w * dphi + w * w * phi));
+      holonomic.push_back(phi);
     }
   }
   for (const auto& [q, v] : mechanical) {
@@ -380,6 +382,190 @@ void LagrangeEquations(const Reader& reader, Ocp& ocp, const YAML::Node& lag, co
     residuals.push_back(r);
     nodes.push_back(lag["kinetic"]);
     names.push_back("lagrange " + ocp.state_names[q]);
+  }
+}
+
+// A number in as few significant digits as give it back (for messages).
+std::string Shortest(double value) {
+  std::ostringstream out;
+  out.precision(6);
+  out << value;
+  return out.str();
+}
+
+using TableParser = std::function<ex(const GiNaC::symtab&, const YAML::Node&, const std::string&)>;
+
+// The independent (minimal) coordinates of a constrained `lagrangian:` section (docs/model-format.md,
+// "Independent coordinates"): theta with rates omega and the positions q = Q(theta) of every
+// generalised coordinate on the constraint manifold. The boundary conditions and the guess may name
+// them; the generator maps them to the dependent coordinates (method.md section 1).
+struct Independent {
+  std::vector<std::string> names, rate_names;
+  std::vector<GiNaC::realsymbol> theta, omega;
+  std::vector<ex> position;                 // per generalised coordinate: Q_k(theta)
+  std::vector<std::pair<int, int>> mechanical;  // (coordinate, rate) state indices
+  std::vector<ex> holonomic;                // Phi_c(q)
+
+  bool Present() const { return !names.empty(); }
+  // The index of a coordinate (is_rate false) or rate (true) called `name`, or -1.
+  int IndexOf(const std::string& name, bool* is_rate) const {
+    for (size_t i = 0; i < names.size(); ++i) {
+      if (names[i] == name) return *is_rate = false, static_cast<int>(i);
+      if (rate_names[i] == name) return *is_rate = true, static_cast<int>(i);
+    }
+    return -1;
+  }
+  // The state of the mechanism at theta, omega, moved off the manifold by mu_c along grad Phi_c (the
+  // positions) and by nu_c along grad Phi_c (the rates):
+  //   q = Q(theta) + sum_c mu_c grad Phi_c(Q(theta)),   v = Q_theta(theta) omega + sum_c nu_c grad Phi_c(Q(theta)).
+  // [Q_theta, grad Phi^T] spans the coordinates (tangent and normal spaces), so theta, omega, mu, nu
+  // parametrise every state near the manifold; Phi and Phi' move with mu and nu only.
+  void Map(const Ocp& ocp, const std::vector<ex>& th, const std::vector<ex>& om, const std::vector<ex>& mu,
+           const std::vector<ex>& nu, std::vector<ex>& L) const {
+    GiNaC::exmap at_theta, on_manifold;
+    for (size_t i = 0; i < theta.size(); ++i) at_theta[theta[i]] = th[i];
+    for (size_t k = 0; k < mechanical.size(); ++k) on_manifold[ocp.x[mechanical[k].first]] = position[k].subs(at_theta);
+    for (size_t k = 0; k < mechanical.size(); ++k) {
+      const auto [q, v] = mechanical[k];
+      ex pos = position[k].subs(at_theta), rate = 0;
+      for (size_t i = 0; i < theta.size(); ++i) rate += position[k].diff(theta[i]).subs(at_theta) * om[i];
+      for (size_t c = 0; c < holonomic.size(); ++c) {
+        const ex gradient = holonomic[c].diff(ocp.x[q]).subs(on_manifold);
+        pos += mu[c] * gradient;
+        rate += nu[c] * gradient;
+      }
+      L[q] = pos;
+      L[v] = rate;
+    }
+  }
+};
+
+Independent ReadIndependent(Reader& reader, const Ocp& ocp, const YAML::Node& lag,
+                            const std::vector<std::pair<int, int>>& mechanical, const std::vector<ex>& holonomic,
+                            const TableParser& parse_with) {
+  Independent ind;
+  ind.mechanical = mechanical;
+  ind.holonomic = holonomic;
+  YAML::Node node = lag["independent"];
+  if (!node) return ind;
+  if (!node.IsMap() || !node["coordinates"] || !node["positions"])
+    reader.Fail(node, "'independent' needs coordinates: (a list of names, or a mapping coordinate: rate) and positions: (generalised coordinate: its expression in them)");
+  for (auto it = node.begin(); it != node.end(); ++it) {
+    const std::string key = it->first.as<std::string>();
+    if (key != "coordinates" && key != "positions")
+      reader.Fail(it->first, "unknown key '" + key + "' in 'independent'" + DidYouMean(key, {"coordinates", "positions"}));
+  }
+  if (holonomic.empty())
+    reader.Fail(node, "'independent' coordinates need 'constraints:' in 'lagrangian' (without constraints the generalised coordinates are independent already)");
+  YAML::Node qs = node["coordinates"];
+  std::vector<std::pair<YAML::Node, std::pair<std::string, std::string>>> pairs;
+  if (qs.IsSequence())
+    for (const auto& q : qs) pairs.push_back({q, {reader.Scalar(q, "a coordinate"), reader.Scalar(q, "a coordinate") + "_dot"}});
+  else if (qs.IsMap())
+    for (auto it = qs.begin(); it != qs.end(); ++it)
+      pairs.push_back({it->first, {it->first.as<std::string>(), reader.Scalar(it->second, "the rate of a coordinate")}});
+  else
+    reader.Fail(qs, "'coordinates' must be a list of names or a mapping coordinate: rate");
+  for (auto& [n, qv] : pairs) {
+    reader.Declare(n, qv.first, "independent coordinate");
+    reader.Declare(n, qv.second, "independent rate");
+    ind.names.push_back(qv.first);
+    ind.rate_names.push_back(qv.second);
+    ind.theta.emplace_back(qv.first);
+    ind.omega.emplace_back(qv.second);
+  }
+  const size_t dof = mechanical.size() - holonomic.size();
+  if (ind.names.size() != dof)
+    reader.Fail(qs, "'independent' has " + std::to_string(ind.names.size()) + " coordinate(s), but " +
+                        std::to_string(mechanical.size()) + " generalised coordinates under " + std::to_string(holonomic.size()) +
+                        " constraint(s) have " + std::to_string(dof) + " degree(s) of freedom");
+  GiNaC::symtab table;
+  for (size_t k = 0; k < ocp.c.size(); ++k) table[ocp.constant_names[k]] = ocp.c[k];
+  table["pi"] = GiNaC::Pi;
+  table["Pi"] = GiNaC::Pi;
+  for (size_t i = 0; i < ind.theta.size(); ++i) table[ind.names[i]] = ind.theta[i];
+  YAML::Node positions = node["positions"];
+  if (!positions.IsMap()) reader.Fail(positions, "'positions' must be a mapping generalised coordinate: expression in the independent coordinates");
+  ind.position.assign(mechanical.size(), ex());
+  std::vector<bool> given(mechanical.size(), false);
+  for (auto it = positions.begin(); it != positions.end(); ++it) {
+    const std::string name = it->first.as<std::string>();
+    std::vector<std::string> coordinates;
+    size_t k = 0;
+    for (const auto& [q, v] : mechanical) coordinates.push_back(ocp.state_names[q]);
+    while (k < coordinates.size() && coordinates[k] != name) ++k;
+    if (k == coordinates.size())
+      reader.Fail(it->first, "'" + name + "' in 'positions' is not a generalised coordinate" + DidYouMean(name, coordinates));
+    if (given[k]) reader.Fail(it->first, "'" + name + "' is given twice in 'positions'");
+    given[k] = true;
+    ind.position[k] = parse_with(table, it->second, "the position of '" + name + "'");
+  }
+  for (size_t k = 0; k < mechanical.size(); ++k)
+    if (!given[k])
+      reader.Fail(positions, "'positions' gives no expression for the generalised coordinate '" + ocp.state_names[mechanical[k].first] + "'");
+  // The positions must lie on the constraints: Phi_c(Q(theta)) = 0 at sample angles, constants at their defaults.
+  GiNaC::exmap numbers;
+  for (size_t k = 0; k < ocp.c.size(); ++k) numbers[ocp.c[k]] = ocp.constant_defaults[k];
+  for (int sample = 0; sample < 3; ++sample) {
+    GiNaC::exmap at;
+    std::string where;
+    for (size_t i = 0; i < ind.theta.size(); ++i) {
+      const double value = 0.37 + 0.61 * static_cast<double>(i) + 0.83 * sample;
+      at[ind.theta[i]] = value;
+      where += (i ? ", " : "") + ind.names[i] + " = " + Shortest(value);
+    }
+    GiNaC::exmap q_at;
+    double size = 1;
+    for (size_t k = 0; k < mechanical.size(); ++k) {
+      const ex value = ind.position[k].subs(at).subs(numbers).evalf();
+      q_at[ocp.x[mechanical[k].first]] = value;
+      if (GiNaC::is_a<numeric>(value)) size = std::max(size, std::fabs(GiNaC::ex_to<numeric>(value).to_double()));
+    }
+    for (size_t c = 0; c < holonomic.size(); ++c) {
+      const ex phi = holonomic[c].subs(q_at).subs(numbers).evalf();
+      const double value = GiNaC::is_a<numeric>(phi) ? GiNaC::ex_to<numeric>(phi).to_double() : NAN;
+      if (!(std::fabs(value) <= 1e-9 * size * size))
+        reader.Fail(positions, "the positions do not satisfy holonomic constraint " + std::to_string(c + 1) + ": it is " +
+                                   Shortest(value) + " at " + where +
+                                   " (constants at their defaults), not 0");
+    }
+  }
+  return ind;
+}
+
+// A penalty-stabilised constraint moves by a damped motion of its own, Phi'' + 2 xi w Phi' + w^2 Phi =
+// O(1/alpha), that no control steers: its value and its rate are fixed by one end. Boundary
+// conditions that fix either of them at both ends over-determine the problem and make the Newton
+// matrix singular (issue 17: the chain whose final conditions set every velocity). Refused here
+// with the rows at fault and the fix.
+void CheckConstraintModes(const Reader& reader, const Ocp& ocp, const Independent& ind, const YAML::Node& lag,
+                          const YAML::Node& bnode) {
+  GiNaC::exmap at_initial, at_final;
+  for (int i = 0; i < ocp.n(); ++i) {
+    at_initial[ocp.x[i]] = ocp.L_initial[i];
+    at_final[ocp.x[i]] = ocp.L_final[i];
+  }
+  auto fixed = [&](const ex& e, const GiNaC::exmap& end) {
+    const ex value = e.subs(end);
+    for (const auto& r : ocp.rho)
+      if (value.has(r)) return false;
+    return true;
+  };
+  for (size_t c = 0; c < ind.holonomic.size(); ++c) {
+    const ex phi = ind.holonomic[c];
+    ex rate = 0;
+    for (const auto& [q, v] : ind.mechanical) rate += phi.diff(ocp.x[q]) * ocp.x[v];
+    for (const auto& [mode, what] : {std::make_pair(phi, "value"), std::make_pair(rate, "rate")}) {
+      if (!fixed(mode, at_initial) || !fixed(mode, at_final)) continue;
+      reader.Fail(bnode && bnode["final"] ? bnode["final"] : (bnode ? bnode : lag),
+                  std::string("the boundary conditions fix the ") + what + " of holonomic constraint " + std::to_string(c + 1) +
+                      " ('" + lag["constraints"][c].Scalar() +
+                      "') at both ends: the penalty formulation keeps a constraint by a motion of its own that no control "
+                      "steers, so one end determines it and the other over-determines the problem (the Newton matrix is "
+                      "singular). Give that end in independent coordinates ('independent:' in 'lagrangian', "
+                      "docs/model-format.md), or map it with free offsets along the constraint as "
+                      "examples/pendulum_natural.yaml does");
+    }
   }
 }
 
@@ -493,10 +679,10 @@ Ocp ParseModelSections(const std::string& path) {
   std::vector<std::pair<int, int>> mechanical;  // (coordinate, rate) state indices
   if (lagrangian) {
     if (!lagrangian.IsMap() || !lagrangian["coordinates"])
-      reader.Fail(lagrangian, "'lagrangian' needs coordinates: (a list of names, or a mapping coordinate: rate), kinetic:, and optionally potential:, forces:, constraints:, penalty:");
+      reader.Fail(lagrangian, "'lagrangian' needs coordinates: (a list of names, or a mapping coordinate: rate), kinetic:, and optionally potential:, forces:, constraints:, penalty:, independent:");
     for (auto it = lagrangian.begin(); it != lagrangian.end(); ++it) {
       std::string key = it->first.as<std::string>();
-      const std::vector<std::string> keys = {"coordinates", "kinetic", "potential", "forces", "constraints", "penalty"};
+      const std::vector<std::string> keys = {"coordinates", "kinetic", "potential", "forces", "constraints", "penalty", "independent"};
       if (std::find(keys.begin(), keys.end(), key) == keys.end())
         reader.Fail(it->first, "unknown key '" + key + "' in 'lagrangian'" + DidYouMean(key, keys));
     }
@@ -630,9 +816,12 @@ Ocp ParseModelSections(const std::string& path) {
   std::vector<ex> residuals;
   std::vector<YAML::Node> residual_nodes;
   std::vector<std::string> residual_names;
+  std::vector<ex> holonomic;  // the constraints Phi_c(q) of `lagrangian:`
   if (lagrangian)
     LagrangeEquations(reader, ocp, lagrangian, table, mechanical, add_constant, parse, expander, residuals,
-                      residual_nodes, residual_names);
+                      residual_nodes, residual_names, holonomic);
+  const Independent independent =
+      lagrangian ? ReadIndependent(reader, ocp, lagrangian, mechanical, holonomic, parse_with) : Independent{};
   YAML::Node dyn = root["dynamics"];
   if (!dyn && (n_rest > 0 || !lagrangian)) dyn = reader.Required(root, "dynamics", root);
   if (dyn && (!dyn.IsMap() || dyn.size() != 1 || !(dyn["ode"] || dyn["implicit"])))
@@ -935,13 +1124,76 @@ Ocp ParseModelSections(const std::string& path) {
       cyclic[i] = true;
     }
   }
+  // An end given in independent coordinates (docs/model-format.md, "Independent coordinates"): every
+  // generalised coordinate and rate follows from Independent::Map. A coordinate or rate not given is
+  // free (parameter NAME_initial or NAME_final, guessed from the guess at that end). The offsets off
+  // the manifold are zero at the initial end (the mechanism starts assembled) and free at the final
+  // end (constraint1_final, constraint1_rate_final, ...), where the constraints' own motion decides
+  // them (CheckConstraintModes).
+  struct EndGuess {
+    int param;
+    int coordinate;  // index into independent.names
+    bool rate;
+    bool at_final;
+  };
+  std::vector<EndGuess> independent_guesses;
+  std::vector<std::vector<ex>> independent_fixed(2, std::vector<ex>(independent.names.size()));  // [initial, final]
+  auto MapIndependentEnd = [&](const std::string& key, const YAML::Node& end, const std::vector<std::optional<YAML::Node>>& given_theta,
+                               const std::vector<std::optional<YAML::Node>>& given_omega, std::vector<ex>& L, std::vector<ex>& fixed,
+                               std::vector<bool>& has_fixed, std::vector<bool>& nodes) {
+    const bool at_final = key == "final";
+    for (const auto& [q, v] : mechanical)
+      if (nodes[q] || nodes[v] || cyclic[q] || cyclic[v])
+        reader.Fail(end, "the " + key + " end gives the independent coordinates and also the generalised " +
+                             (nodes[q] || cyclic[q] ? "coordinate '" + ocp.state_names[q] : "rate '" + ocp.state_names[v]) +
+                             "'" + (cyclic[q] || cyclic[v] ? " (cyclic)" : "") + ": give the mechanism's state one way");
+    const size_t d = independent.names.size(), nc = holonomic.size();
+    std::vector<ex> th(d), om(d), mu(nc, 0), nu(nc, 0);
+    for (size_t j = 0; j < d; ++j)
+      for (const bool rate : {false, true}) {
+        const std::optional<YAML::Node>& value = rate ? given_omega[j] : given_theta[j];
+        const std::string& name = rate ? independent.rate_names[j] : independent.names[j];
+        ex& out = rate ? om[j] : th[j];
+        if (value) {
+          out = parse_with(boundary_table, *value, "the " + key + " value of '" + name + "'");
+          if (!rate && depends_on_any(out, ocp.rho) < 0) independent_fixed[at_final][j] = out;
+        } else {
+          out = implicit_param(name + "_" + key);
+          independent_guesses.push_back({ocp.r() - 1, static_cast<int>(j), rate, at_final});
+        }
+      }
+    for (size_t c = 0; at_final && c < nc; ++c) {
+      mu[c] = implicit_param("constraint" + std::to_string(c + 1) + "_final");
+      nu[c] = implicit_param("constraint" + std::to_string(c + 1) + "_rate_final");
+    }
+    independent.Map(ocp, th, om, mu, nu, L);
+    for (const auto& [q, v] : mechanical)
+      for (const int i : {q, v}) {
+        nodes[i] = true;
+        if (depends_on_any(L[i], ocp.rho) < 0) {
+          fixed[i] = L[i];
+          has_fixed[i] = true;
+        }
+      }
+  };
   auto read_end = [&](const char* key, std::vector<ex>& L, std::vector<ex>& fixed, std::vector<bool>& has_fixed) {
     std::vector<bool> nodes(n, false);  // which states this end gives
     if (!bnode || !bnode[key]) return nodes;
     YAML::Node end = bnode[key];
     if (!end.IsMap()) reader.Fail(end, std::string("'") + key + "' must be a mapping state: value");
+    std::vector<std::optional<YAML::Node>> given_theta(independent.names.size()), given_omega(independent.names.size());
+    bool any_independent = false;
     for (auto it = end.begin(); it != end.end(); ++it) {
       std::string name = it->first.as<std::string>();
+      bool is_rate = false;
+      if (const int j = independent.IndexOf(name, &is_rate); j >= 0) {
+        if (it->second.IsMap()) reader.Fail(it->second, "an independent coordinate or rate takes a value (an expression), not a switchable condition");
+        std::optional<YAML::Node>& slot = is_rate ? given_omega[j] : given_theta[j];
+        if (slot) reader.Fail(it->first, "'" + name + "' is given twice at the " + key + " end");
+        slot.emplace(it->second);
+        any_independent = true;
+        continue;
+      }
       int i = state_index(it->first, name, std::string("'") + key + "'");
       if (cyclic[i]) reader.Fail(it->first, "state '" + name + "' is cyclic and cannot also be given at the " + key + " end");
       if (nodes[i]) reader.Fail(it->first, "state '" + name + "' is given twice at the " + key + " end");
@@ -969,6 +1221,7 @@ Ocp ParseModelSections(const std::string& path) {
         }
       }
     }
+    if (any_independent) MapIndependentEnd(key, end, given_theta, given_omega, L, fixed, has_fixed, nodes);
     return nodes;
   };
   std::vector<bool> initial_nodes = read_end("initial", ocp.L_initial, fixed_initial, has_fixed_initial);
@@ -989,6 +1242,7 @@ Ocp ParseModelSections(const std::string& path) {
   for (const auto& name : ocp.param_names)
     if (std::count(ocp.param_names.begin(), ocp.param_names.end(), name) > 1)
       reader.Fail(bnode, "boundary parameter name '" + name + "' is generated twice; rename the parameter");
+  if (!holonomic.empty()) CheckConstraintModes(reader, ocp, independent, lagrangian, bnode);
 
   // ---- initial guess ----
   YAML::Node guess = root["guess"];
@@ -1019,6 +1273,8 @@ Ocp ParseModelSections(const std::string& path) {
     if (!g.IsMap()) reader.Fail(g, std::string("'guess: ") + key + "' must be a mapping name: expression");
     for (auto it = g.begin(); it != g.end(); ++it) {
       std::string name = it->first.as<std::string>();
+      bool is_rate = false;
+      if (std::string(key) == "states" && independent.IndexOf(name, &is_rate) >= 0) continue;  // IndependentGuess
       auto pos = std::find(names.begin(), names.end(), name);
       if (pos == names.end())
         reader.Fail(it->first, "'" + name + "' in 'guess: " + key + "' is not one of the " + key + DidYouMean(name, names));
@@ -1032,6 +1288,48 @@ Ocp ParseModelSections(const std::string& path) {
         reader.Fail(it->first, "unknown key '" + key + "' in 'guess'" + DidYouMean(key, {"states", "costates", "controls", "parameters"}));
     }
   read_guess("states", ocp.state_names, xg);
+  // The guess of the independent coordinates (given, else the straight line between the values fixed
+  // at the ends, else the fixed end, else 0) and of their rates (given, else the time derivative of the
+  // coordinate's guess), mapped onto the manifold: a start that satisfies the constraints. Used unless
+  // the guess gives the generalised coordinates themselves.
+  std::vector<ex> theta_guess(independent.names.size()), omega_guess(independent.names.size());
+  if (independent.Present()) {
+    std::vector<bool> given(independent.names.size() * 2, false);
+    if (guess && guess["states"] && guess["states"].IsMap())
+      for (auto it = guess["states"].begin(); it != guess["states"].end(); ++it) {
+        bool is_rate = false;
+        const std::string name = it->first.as<std::string>();
+        const int j = independent.IndexOf(name, &is_rate);
+        if (j < 0) continue;
+        (is_rate ? omega_guess : theta_guess)[j] = parse_with(guess_table, it->second, "the guess of '" + name + "'");
+        given[2 * j + is_rate] = true;
+      }
+    const bool any_given = std::find(given.begin(), given.end(), true) != given.end();
+    bool natural_given = false;
+    if (guess && guess["states"] && guess["states"].IsMap())
+      for (const auto& [q, v] : mechanical)
+        for (const int i : {q, v})
+          if (guess["states"][ocp.state_names[i]]) {
+            if (any_given)
+              reader.Fail(guess["states"], "the guess gives the independent coordinates and also the generalised coordinate or rate '" +
+                                               ocp.state_names[i] + "': guess the mechanism's state one way");
+            natural_given = true;
+          }
+    const ex frac = (expander.z_original - ocp.z_initial) / (ocp.ZFinal() - ocp.z_initial);
+    for (size_t j = 0; j < independent.names.size(); ++j) {
+      if (!given[2 * j]) {
+        const ex &a = independent_fixed[0][j], &b = independent_fixed[1][j];
+        const bool fa = !a.is_equal(ex()), fb = !b.is_equal(ex());
+        theta_guess[j] = fa && fb ? a + (b - a) * frac : fa ? a : fb ? b : ex(0);
+      }
+      if (!given[2 * j + 1]) omega_guess[j] = theta_guess[j].diff(expander.z_original);
+    }
+    if (!natural_given) {
+      std::vector<ex> mapped(n), zeros(holonomic.size(), 0);
+      independent.Map(ocp, theta_guess, omega_guess, zeros, zeros, mapped);
+      for (const auto& [q, v] : mechanical) xg[q] = mapped[q], xg[v] = mapped[v];
+    }
+  }
   read_guess("costates", ocp.state_names, lg);
   read_guess("controls", ocp.control_names, ug);
   if (guess && guess["parameters"]) {
@@ -1045,6 +1343,13 @@ Ocp ParseModelSections(const std::string& path) {
   for (int j = 0; j < ocp.m(); ++j) ocp.u_guess.push_back(ug[j].subs(z_guess_map));
   for (int j = 0; j < ocp.r(); ++j) {
     if (j < r_named) { ocp.param_guess.push_back(param_guess_named[j]); continue; }
+    // A free independent coordinate or rate at an end: its guess there; an offset: 0.
+    auto end_guess = std::find_if(independent_guesses.begin(), independent_guesses.end(), [&](const EndGuess& g) { return g.param == j; });
+    if (end_guess != independent_guesses.end()) {
+      const ex& e = (end_guess->rate ? omega_guess : theta_guess)[end_guess->coordinate];
+      ocp.param_guess.push_back(e.subs(expander.z_original == (end_guess->at_final ? ocp.ZFinal() : ex(ocp.z_initial))));
+      continue;
+    }
     // An implicit parameter is the value of one state at one end: guess it from the guessed end state.
     ex guess_j = 0;
     for (int i = 0; i < n && guess_j.is_zero(); ++i) {

@@ -742,3 +742,45 @@ boundary: {initial: {x: 1}}
   CHECK(o.u_lower[0].is_equal(-o.infinity));
   CHECK(o.u_upper[0].is_equal(o.infinity));
 }
+
+// An end given in independent coordinates maps to every generalised coordinate and rate through
+// q = Q(theta) + mu grad Phi(Q), v = Q_theta omega + nu grad Phi(Q) (docs/model-format.md): the
+// initial end on the manifold (no offsets), the final end with its angle and both offsets free, and
+// the guess mapped onto the manifold (omega = d theta/dt).
+TEST_CASE("independent coordinates: the boundary maps and the guess of a pendulum", "[symbolic]") {
+  TempDir dir;
+  const std::string path = dir.Write(
+      "pendulum.yaml",
+      "name: p\ndomain: [0, 2]\nconstants: {L: 1.5}\nstates: [x, y, vx, vy]\ncontrols: [u]\n"
+      "lagrangian:\n"
+      "  coordinates: {x: vx, y: vy}\n"
+      "  kinetic: (vx^2 + vy^2)/2\n"
+      "  forces: {x: u*y, y: -u*x}\n"
+      "  constraints: [x^2 + y^2 - L^2]\n"
+      "  independent: {coordinates: {th: om}, positions: {x: L*sin(th), y: L*cos(th)}}\n"
+      "cost: {lagrange: u^2}\n"
+      "boundary: {initial: {th: 0.5, om: 2}, final: {om: 0}}\n"
+      "guess: {states: {th: 0.5 + t^2}}\n");
+  Ocp o = ParseModel(path);
+  REQUIRE(o.param_names == std::vector<std::string>{"th_final", "constraint1_final", "constraint1_rate_final"});
+  const GiNaC::ex L = o.c[0], th = o.rho[0], mu = o.rho[1], nu = o.rho[2];
+  auto same = [](const GiNaC::ex& a, const GiNaC::ex& b) { return (a - b).expand().normal().is_zero(); };
+  CHECK(same(o.L_initial[0], L * sin(GiNaC::ex(0.5))));
+  CHECK(same(o.L_initial[1], L * cos(GiNaC::ex(0.5))));
+  CHECK(same(o.L_initial[2], L * cos(GiNaC::ex(0.5)) * 2));
+  CHECK(same(o.L_initial[3], -L * sin(GiNaC::ex(0.5)) * 2));
+  // grad Phi = 2 (x, y) = 2 L (sin th, cos th) at Q(th).
+  CHECK(same(o.L_final[0], L * sin(th) + mu * 2 * L * sin(th)));
+  CHECK(same(o.L_final[1], L * cos(th) + mu * 2 * L * cos(th)));
+  CHECK(same(o.L_final[2], nu * 2 * L * sin(th)));
+  CHECK(same(o.L_final[3], nu * 2 * L * cos(th)));
+  // Guesses: theta at the final end from the guess (0.5 + 2^2), the offsets 0; the states on the manifold.
+  CHECK(same(o.param_guess[0], GiNaC::ex(4.5)));
+  CHECK(same(o.param_guess[1], 0));
+  CHECK(same(o.param_guess[2], 0));
+  const GiNaC::ex angle = 0.5 + pow(o.z, 2);
+  CHECK(same(o.y_guess[0], L * sin(angle)));
+  CHECK(same(o.y_guess[1], L * cos(angle)));
+  CHECK(same(o.y_guess[2], L * cos(angle) * 2 * o.z));
+  CHECK(same(o.y_guess[3], -L * sin(angle) * 2 * o.z));
+}

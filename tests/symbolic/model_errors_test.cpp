@@ -366,3 +366,62 @@ TEST_CASE("error: a data function in a boundary value", "[symbolic]") {
                     "8:25: error: data function 'kappa' cannot be used in the initial value of 'x' (boundary values "
                     "see constants and boundary parameters only)");
 }
+
+// ---- independent coordinates of a constrained `lagrangian:` (docs/model-format.md) ----
+
+// A pendulum in natural coordinates; cases append its boundary section and change `independent:`.
+std::string Pendulum(const std::string& independent) {
+  return "name: m\ndomain: [0, 1]\nconstants: {L: 1}\nstates: [x, y, vx, vy]\ncontrols: [u]\n"
+         "lagrangian:\n"
+         "  coordinates: {x: vx, y: vy}\n"
+         "  kinetic: (vx^2 + vy^2)/2\n"
+         "  forces: {x: u*y, y: -u*x}\n"
+         "  constraints: [x^2 + y^2 - L^2]\n" +
+         independent + "cost: {lagrange: u^2}\n";
+}
+const std::string kAngle = "  independent: {coordinates: [th], positions: {x: L*sin(th), y: L*cos(th)}}\n";
+
+TEST_CASE("error: boundary conditions that fix a constraint mode at both ends", "[symbolic]") {
+  // Every velocity fixed at both ends fixes the rate 2 (x vx + y vy) of the constraint twice: the
+  // Newton matrix of such a problem is singular (the chain of issue 17).
+  CHECK_MODEL_ERROR(Pendulum("") + "boundary: {initial: {x: 0, y: 1, vx: 0, vy: 0}, final: {vx: 0, vy: 0}}\n",
+                    "12:56: error: the boundary conditions fix the rate of holonomic constraint 1 ('x^2 + y^2 - L^2') at "
+                    "both ends: the penalty formulation keeps a constraint by a motion of its own that no control steers, "
+                    "so one end determines it and the other over-determines the problem (the Newton matrix is singular). "
+                    "Give that end in independent coordinates ('independent:' in 'lagrangian', docs/model-format.md), or "
+                    "map it with free offsets along the constraint as examples/pendulum_natural.yaml does");
+  // Both positions fixed at both ends fix the constraint's value twice.
+  CHECK_MODEL_ERROR(Pendulum("") + "boundary: {initial: {x: 0, y: 1, vx: 0, vy: 0}, final: {x: 1, y: 0}}\n",
+                    "12:56: error: the boundary conditions fix the value of holonomic constraint 1 ('x^2 + y^2 - L^2') at "
+                    "both ends: the penalty formulation keeps a constraint by a motion of its own that no control steers, "
+                    "so one end determines it and the other over-determines the problem (the Newton matrix is singular). "
+                    "Give that end in independent coordinates ('independent:' in 'lagrangian', docs/model-format.md), or "
+                    "map it with free offsets along the constraint as examples/pendulum_natural.yaml does");
+  // A map with a free radius and rate leaves both modes free: no error.
+  TempDir dir;
+  std::string path;
+  CHECK(ModelErrorOf(dir,
+                     Pendulum("") + "boundary: {parameters: {r: 1, rd: 0}, initial: {x: 0, y: 1, vx: 0, vy: 0}, "
+                                    "final: {x: 0, y: r, vx: 0, vy: rd}}\n",
+                     &path)
+            .empty());
+}
+
+TEST_CASE("error: independent coordinates that do not describe the mechanism", "[symbolic]") {
+  CHECK_MODEL_ERROR(Pendulum("  independent: {coordinates: [th, ph], positions: {x: L*sin(th), y: L*cos(ph)}}\n"),
+                    "11:30: error: 'independent' has 2 coordinate(s), but 2 generalised coordinates under 1 "
+                    "constraint(s) have 1 degree(s) of freedom");
+  CHECK_MODEL_ERROR(Pendulum("  independent: {coordinates: [th], positions: {x: L*sin(th), y: 2*L*cos(th)}}\n"),
+                    "11:47: error: the positions do not satisfy holonomic constraint 1: it is 2.6077 at th = 0.37 "
+                    "(constants at their defaults), not 0");
+  CHECK_MODEL_ERROR(Pendulum("  independent: {coordinates: [th], positions: {x: L*sin(th)}}\n"),
+                    "11:47: error: 'positions' gives no expression for the generalised coordinate 'y'");
+  CHECK_MODEL_ERROR(Pendulum("  independent: {coordinates: [th], positions: {x: L*sin(th), z: 0}}\n"),
+                    "11:62: error: 'z' in 'positions' is not a generalised coordinate (did you mean 'x' or 'y'?)");
+  CHECK_MODEL_ERROR(Pendulum(kAngle) + "boundary: {initial: {th: 0, vx: 0}}\n",
+                    "13:21: error: the initial end gives the independent coordinates and also the generalised rate 'vx': "
+                    "give the mechanism's state one way");
+  CHECK_MODEL_ERROR(Pendulum(kAngle) + "guess: {states: {th: t, x: 0}}\n",
+                    "13:17: error: the guess gives the independent coordinates and also the generalised coordinate or "
+                    "rate 'x': guess the mechanism's state one way");
+}
