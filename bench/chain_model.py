@@ -13,7 +13,11 @@ written as 4N implicit residuals (kinematics x_i' = vx_i, y_i' = vy_i, then the 
 of each mass). A torque tau at the first joint does the virtual work tau d(theta_1),
 theta_1 = atan2(x_1, y_1), i.e. the force tau (y_1, -x_1) / L^2 on the first mass. The task: from
 hanging at rest, swing so that the tip rises (final cost 10 y_N) and end at rest, with
-integral tau^2 / 2 and |tau| <= tau_max (cosine-log barrier). 4N states, 1 control.
+integral tau^2 / 2 and |tau| <= tau_max (cosine-log barrier). 4N states, 1 control. The final end
+leaves the link angles and the rods' own length modes free (see _task): fixing every velocity there,
+as this file once did, over-determines the problem and the generator now refuses it. From the
+default guess (hanging at rest, a symmetric stationary point) the Newton matrix is still singular:
+the bench times generation and compilation only.
 
 The same chain through the `lagrangian:` section (chain_model_lagrangian: kinetic and potential
 energy, the torque's generalised forces and the N constraints; the generator derives the
@@ -83,20 +87,33 @@ def chain_model(n):
             fy += f" + tau*{xs[0]}/L^2"
         out.append(f"    - {fx}")
         out.append(f"    - {fy}")
-    out.extend(_task(n, xs, ys, vxs, vys))
+    out.extend(_task(n, xs, ys, vxs, vys, lagrangian=False))
     return "\n".join(out) + "\n"
 
 
-def _task(n, xs, ys, vxs, vys):
-    """Cost, boundary conditions, bound and mesh: the same for both forms."""
+def _task(n, xs, ys, vxs, vys, lagrangian):
+    """Cost, boundary conditions, bound and mesh: the same problem in both forms. The final end is at
+    rest with the link angles th_i free; the rods' lengths and rates there are free too (offsets mu_i,
+    nu_i along the constraint gradients, docs/model-format.md "Independent coordinates"): fixing them
+    as well over-determines the problem, the penalty deciding them from the initial end."""
     out = []
     out.append(f"cost: {{lagrange: tau^2/2, final: 10*{ys[-1]}}}")
     out.append("boundary:")
     init = [f"{xs[i]}: 0" for i in range(n)] + [f"{ys[i]}: {i + 1}*L" for i in range(n)]
     init += [f"{vxs[i]}: 0" for i in range(n)] + [f"{vys[i]}: 0" for i in range(n)]
     out.append("  initial: {" + ", ".join(init) + "}")
-    fin = [f"{vxs[i]}: 0" for i in range(n)] + [f"{vys[i]}: 0" for i in range(n)]
-    out.append("  final: {" + ", ".join(fin) + "}")
+    if lagrangian:  # the generator writes the map of the hand form below
+        out.append("  final: {" + ", ".join(f"w{i}: 0" for i in range(1, n + 1)) + "}")
+    else:
+        params = [f"th{i}: 0.5" for i in range(1, n + 1)] + [f"{p}{i}: 0" for p in ("mu", "nu") for i in range(1, n + 1)]
+        out.append("  parameters: {" + ", ".join(params) + "}")
+        out.append("  final:")
+        for i in range(1, n + 1):  # grad Phi_i = 2 d_i at p_i, -2 d_i at p_{i-1}; d_i = L (sin, cos)(th_i)
+            for name, pos, f in (("x", True, "sin"), ("y", True, "cos"), ("vx", False, "sin"), ("vy", False, "cos")):
+                base = " + ".join(f"L*{f}(th{j})" for j in range(1, i + 1)) if pos else "0"
+                off = "mu" if pos else "nu"
+                term = f" + 2*{off}{i}*L*{f}(th{i})" + (f" - 2*{off}{i + 1}*L*{f}(th{i + 1})" if i < n else "")
+                out.append(f"    {name}{i}: {base}{term}")
     out.append("controls_bounds: {tau: {min: -5, max: 5, penalty: cos_log, epsilon: 1e-3, tolerance: 1e-2}}")
     out.append("mesh: {intervals: 200}")
     return out
@@ -135,7 +152,12 @@ def chain_model_lagrangian(n):
         dx = f"({xs[i]} - {xs[i - 1]})" if i > 0 else xs[i]
         dy = f"({ys[i]} - {ys[i - 1]})" if i > 0 else ys[i]
         out.append(f"    - {dx}^2 + {dy}^2 - L^2")
-    out.extend(_task(n, xs, ys, vxs, vys))
+    out.append("  independent:")  # the absolute link angles
+    out.append("    coordinates: {" + ", ".join(f"th{i}: w{i}" for i in range(1, n + 1)) + "}")
+    out.append("    positions: {" + ", ".join(
+        f"{xs[i]}: " + " + ".join(f"L*sin(th{j})" for j in range(1, i + 2)) + f", {ys[i]}: " +
+        " + ".join(f"L*cos(th{j})" for j in range(1, i + 2)) for i in range(n)) + "}")
+    out.extend(_task(n, xs, ys, vxs, vys, lagrangian=True))
     return "\n".join(out) + "\n"
 
 
