@@ -385,7 +385,22 @@ void LagrangeEquations(const Reader& reader, Ocp& ocp, const YAML::Node& lag, co
   }
 }
 
-// A number in as few significant digits as give it back (for messages).
+// `coordinates:` of `lagrangian:` or of `independent:`: a list of names (rates NAME_dot) or a mapping
+// coordinate: rate. Each with the node that named it.
+std::vector<std::pair<YAML::Node, std::pair<std::string, std::string>>> CoordinatesAndRates(const Reader& reader,
+                                                                                           const YAML::Node& qs) {
+  std::vector<std::pair<YAML::Node, std::pair<std::string, std::string>>> pairs;
+  if (qs.IsSequence())
+    for (const auto& q : qs) pairs.push_back({q, {reader.Scalar(q, "a coordinate"), reader.Scalar(q, "a coordinate") + "_dot"}});
+  else if (qs.IsMap())
+    for (auto it = qs.begin(); it != qs.end(); ++it)
+      pairs.push_back({it->first, {it->first.as<std::string>(), reader.Scalar(it->second, "the rate of a coordinate")}});
+  else
+    reader.Fail(qs, "'coordinates' must be a list of names or a mapping coordinate: rate");
+  return pairs;
+}
+
+// A number to six significant digits (for messages).
 std::string Shortest(double value) {
   std::ostringstream out;
   out.precision(6);
@@ -458,15 +473,7 @@ Independent ReadIndependent(Reader& reader, const Ocp& ocp, const YAML::Node& la
   if (holonomic.empty())
     reader.Fail(node, "'independent' coordinates need 'constraints:' in 'lagrangian' (without constraints the generalised coordinates are independent already)");
   YAML::Node qs = node["coordinates"];
-  std::vector<std::pair<YAML::Node, std::pair<std::string, std::string>>> pairs;
-  if (qs.IsSequence())
-    for (const auto& q : qs) pairs.push_back({q, {reader.Scalar(q, "a coordinate"), reader.Scalar(q, "a coordinate") + "_dot"}});
-  else if (qs.IsMap())
-    for (auto it = qs.begin(); it != qs.end(); ++it)
-      pairs.push_back({it->first, {it->first.as<std::string>(), reader.Scalar(it->second, "the rate of a coordinate")}});
-  else
-    reader.Fail(qs, "'coordinates' must be a list of names or a mapping coordinate: rate");
-  for (auto& [n, qv] : pairs) {
+  for (auto& [n, qv] : CoordinatesAndRates(reader, qs)) {
     reader.Declare(n, qv.first, "independent coordinate");
     reader.Declare(n, qv.second, "independent rate");
     ind.names.push_back(qv.first);
@@ -686,15 +693,7 @@ Ocp ParseModelSections(const std::string& path) {
       if (std::find(keys.begin(), keys.end(), key) == keys.end())
         reader.Fail(it->first, "unknown key '" + key + "' in 'lagrangian'" + DidYouMean(key, keys));
     }
-    YAML::Node qs = lagrangian["coordinates"];
-    std::vector<std::pair<YAML::Node, std::pair<std::string, std::string>>> pairs;
-    if (qs.IsSequence())
-      for (const auto& q : qs) pairs.push_back({q, {reader.Scalar(q, "a coordinate"), reader.Scalar(q, "a coordinate") + "_dot"}});
-    else if (qs.IsMap())
-      for (auto it = qs.begin(); it != qs.end(); ++it)
-        pairs.push_back({it->first, {it->first.as<std::string>(), reader.Scalar(it->second, "the rate of a coordinate")}});
-    else
-      reader.Fail(qs, "'coordinates' must be a list of names or a mapping coordinate: rate");
+    const auto pairs = CoordinatesAndRates(reader, lagrangian["coordinates"]);
     auto state_or_new = [&](const YAML::Node& node, const std::string& name, const std::string& kind) {
       auto pos = std::find(ocp.state_names.begin(), ocp.state_names.end(), name);
       if (pos != ocp.state_names.end()) return static_cast<int>(pos - ocp.state_names.begin());
