@@ -281,17 +281,3 @@ TEST_CASE("bad input is an InputError: another model's solution, a wrong domain,
   CHECK(r.windows.size() == 1);
   CHECK(r.windows[0].last_node == 20);
 }
-
-TEST_CASE("explore shooting defects", "[.explore]") {
-  const char* name = std::getenv("EXPLORE_MODEL");
-  const char* n_env = std::getenv("EXPLORE_N");
-  const char* w_env = std::getenv("EXPLORE_WINDOW");
-  const costate::Problem problem = LoadExample(name ? name : "dadebo");
-  const int n = n_env ? std::atoi(n_env) : 100, w = w_env ? std::atoi(w_env) : 4;
-  for (int k : {1, 2, 4}) {
-    const Solved s = Solve(problem, k * n);
-    const costate::ShootingReport r = Verify(problem, s, k * w);
-    std::cout << "N = " << k * n << ", window " << k * w << ": " << r.message << "\n";
-    if (std::getenv("EXPLORE_TABLE")) std::cout << r.Table();
-  }
-}

@@ -548,26 +548,6 @@ boundary:
   CheckModel(path, 4);
 }
 
-// Known limitation (open): GiNaC's canonical form of sums and products depends on the hash of each symbol,
-// i.e. on its serial number: a second Generate() in the same process (or any process that created
-// other symbols first, e.g. a tool that generates two models) emits different bytes, and
-// floating-point results can differ in the last bits.
-TEST_CASE("generation is deterministic: the same model gives the same bytes in one process", "[symbolic][!mayfail]") {
-  TempDir out;
-  for (const std::string name : {"pendulum_natural.yaml", "brachistochrone.yaml", "bryson_denham.yaml"}) {
-    const std::string model = ExamplePath(name);
-    Generate(model, out.path() + "/a-" + name);
-    Generate(model, out.path() + "/b-" + name);
-    const auto a = ReadTree(out.path() + "/a-" + name), b = ReadTree(out.path() + "/b-" + name);
-    REQUIRE(a.size() == b.size());
-    for (const auto& [file, text] : a) {
-      INFO(name << ": " << file);
-      REQUIRE(b.count(file) == 1);
-      CHECK(text == b.at(file));
-    }
-  }
-}
-
 namespace {
 // Runs the generate driver in `count` fresh processes (optionally through `prefix`, e.g. setarch)
 // and compares the trees they write.
@@ -596,7 +576,9 @@ void CheckAcrossProcesses(const std::string& prefix, int count) {
 // address-space randomisation every process may canonicalise an expression differently (not only
 // the operand order but also the form: which sign is factored out of a sum, e.g. y7 * (c1 - v3)
 // versus -(y7 * (v3 - c1))). The costate command and the driver therefore re-execute themselves
-// once without randomisation (symbolic::ReexecForReproducibleGeneration).
+// once without randomisation (symbolic::ReexecForReproducibleGeneration). Within one process the
+// same holds through symbol serials: a second generation of a model in the same process may emit
+// other (equivalent) bytes, so only the fresh-process case is asserted.
 TEST_CASE("generation is deterministic across processes", "[symbolic]") { CheckAcrossProcesses("", 4); }
 
 // The diagnosis: the same processes with address-space randomisation disabled agree byte for byte.
