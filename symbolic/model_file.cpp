@@ -1136,7 +1136,10 @@ Ocp ParseModelSections(const std::string& path) {
     bool at_final;
   };
   std::vector<EndGuess> independent_guesses;
-  std::vector<std::vector<ex>> independent_fixed(2, std::vector<ex>(independent.names.size()));  // [initial, final]
+  // The independent coordinates' values fixed at [initial, final] (for the default guess); which are
+  // fixed is kept apart, as for the states, since an ex() is 0.
+  std::vector<std::vector<ex>> independent_fixed(2, std::vector<ex>(independent.names.size()));
+  std::vector<std::vector<bool>> independent_has_fixed(2, std::vector<bool>(independent.names.size(), false));
   auto MapIndependentEnd = [&](const std::string& key, const YAML::Node& end, const std::vector<std::optional<YAML::Node>>& given_theta,
                                const std::vector<std::optional<YAML::Node>>& given_omega, std::vector<ex>& L, std::vector<ex>& fixed,
                                std::vector<bool>& has_fixed, std::vector<bool>& nodes) {
@@ -1155,7 +1158,10 @@ Ocp ParseModelSections(const std::string& path) {
         ex& out = rate ? om[j] : th[j];
         if (value) {
           out = parse_with(boundary_table, *value, "the " + key + " value of '" + name + "'");
-          if (!rate && depends_on_any(out, ocp.rho) < 0) independent_fixed[at_final][j] = out;
+          if (!rate && depends_on_any(out, ocp.rho) < 0) {
+            independent_fixed[at_final][j] = out;
+            independent_has_fixed[at_final][j] = true;
+          }
         } else {
           out = implicit_param(name + "_" + key);
           independent_guesses.push_back({ocp.r() - 1, static_cast<int>(j), rate, at_final});
@@ -1250,15 +1256,13 @@ Ocp ParseModelSections(const std::string& path) {
   if (ocp.free_final) z_guess_map[expander.z_original] = ocp.z_initial + ocp.z * (ocp.z_final - ocp.z_initial);
   else z_guess_map[expander.z_original] = ocp.z;
   std::vector<ex> xg(n), lg(n, 0), ug(ocp.m(), 0);
-  for (int i = 0; i < n; ++i) {
-    // Default: the straight line between fixed ends, else the fixed end, else zero.
-    const bool fi = has_fixed_initial[i], ff = has_fixed_final[i];
-    ex frac = (expander.z_original - ocp.z_initial) / (ocp.ZFinal() - ocp.z_initial);
-    if (fi && ff) xg[i] = fixed_initial[i] + (fixed_final[i] - fixed_initial[i]) * frac;
-    else if (fi) xg[i] = fixed_initial[i];
-    else if (ff) xg[i] = fixed_final[i];
-    else xg[i] = 0;
-  }
+  // The default guess of a quantity: the straight line between its fixed ends, else the fixed end, else zero.
+  auto straight_line = [&](bool fi, const ex& initial, bool ff, const ex& final_value) -> ex {
+    const ex frac = (expander.z_original - ocp.z_initial) / (ocp.ZFinal() - ocp.z_initial);
+    if (fi && ff) return initial + (final_value - initial) * frac;
+    return fi ? initial : ff ? final_value : ex(0);
+  };
+  for (int i = 0; i < n; ++i) xg[i] = straight_line(has_fixed_initial[i], fixed_initial[i], has_fixed_final[i], fixed_final[i]);
   if (ocp.free_final) xg[n - 1] = ocp.z_final;
   for (const auto& p : control_penalties) ug[p.control] = (p.a + p.b) / 2;
   GiNaC::symtab guess_table;
@@ -1294,36 +1298,30 @@ Ocp ParseModelSections(const std::string& path) {
   std::vector<ex> theta_guess(independent.names.size()), omega_guess(independent.names.size());
   if (independent.Present()) {
     std::vector<bool> given(independent.names.size() * 2, false);
+    bool any_given = false;
+    std::string natural_given;  // a generalised coordinate or rate the guess names
     if (guess && guess["states"] && guess["states"].IsMap())
       for (auto it = guess["states"].begin(); it != guess["states"].end(); ++it) {
         bool is_rate = false;
         const std::string name = it->first.as<std::string>();
         const int j = independent.IndexOf(name, &is_rate);
-        if (j < 0) continue;
-        (is_rate ? omega_guess : theta_guess)[j] = parse_with(guess_table, it->second, "the guess of '" + name + "'");
-        given[2 * j + is_rate] = true;
+        if (j >= 0) {
+          (is_rate ? omega_guess : theta_guess)[j] = parse_with(guess_table, it->second, "the guess of '" + name + "'");
+          given[2 * j + is_rate] = any_given = true;
+        }
+        for (const auto& [q, v] : mechanical)
+          if (name == ocp.state_names[q] || name == ocp.state_names[v]) natural_given = name;
+        if (any_given && !natural_given.empty())
+          reader.Fail(guess["states"], "the guess gives the independent coordinates and also the generalised coordinate or rate '" +
+                                           natural_given + "': guess the mechanism's state one way");
       }
-    const bool any_given = std::find(given.begin(), given.end(), true) != given.end();
-    bool natural_given = false;
-    if (guess && guess["states"] && guess["states"].IsMap())
-      for (const auto& [q, v] : mechanical)
-        for (const int i : {q, v})
-          if (guess["states"][ocp.state_names[i]]) {
-            if (any_given)
-              reader.Fail(guess["states"], "the guess gives the independent coordinates and also the generalised coordinate or rate '" +
-                                               ocp.state_names[i] + "': guess the mechanism's state one way");
-            natural_given = true;
-          }
-    const ex frac = (expander.z_original - ocp.z_initial) / (ocp.ZFinal() - ocp.z_initial);
     for (size_t j = 0; j < independent.names.size(); ++j) {
-      if (!given[2 * j]) {
-        const ex &a = independent_fixed[0][j], &b = independent_fixed[1][j];
-        const bool fa = !a.is_equal(ex()), fb = !b.is_equal(ex());
-        theta_guess[j] = fa && fb ? a + (b - a) * frac : fa ? a : fb ? b : ex(0);
-      }
+      if (!given[2 * j])
+        theta_guess[j] = straight_line(independent_has_fixed[0][j], independent_fixed[0][j], independent_has_fixed[1][j],
+                                       independent_fixed[1][j]);
       if (!given[2 * j + 1]) omega_guess[j] = theta_guess[j].diff(expander.z_original);
     }
-    if (!natural_given) {
+    if (natural_given.empty()) {
       std::vector<ex> mapped(n), zeros(holonomic.size(), 0);
       independent.Map(ocp, theta_guess, omega_guess, zeros, zeros, mapped);
       for (const auto& [q, v] : mechanical) xg[q] = mapped[q], xg[v] = mapped[v];

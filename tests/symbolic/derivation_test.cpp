@@ -784,3 +784,30 @@ TEST_CASE("independent coordinates: the boundary maps and the guess of a pendulu
   CHECK(same(o.y_guess[2], L * cos(angle) * 2 * o.z));
   CHECK(same(o.y_guess[3], -L * sin(angle) * 2 * o.z));
 }
+
+// Without a guess, an independent coordinate fixed at both ends gets the straight line between
+// them, mapped onto the manifold; one fixed at 0 counts as fixed (an empty GiNaC ex is 0 too).
+TEST_CASE("independent coordinates: the default guess is the straight line in the coordinate", "[symbolic]") {
+  TempDir dir;
+  const std::string path = dir.Write(
+      "pendulum.yaml",
+      "name: p\ndomain: [0, 2]\nconstants: {L: 1}\nstates: [x, y, vx, vy]\ncontrols: [u]\n"
+      "lagrangian:\n"
+      "  coordinates: {x: vx, y: vy}\n"
+      "  kinetic: (vx^2 + vy^2)/2\n"
+      "  forces: {x: u*y, y: -u*x}\n"
+      "  constraints: [x^2 + y^2 - L^2]\n"
+      "  independent: {coordinates: {th: om}, positions: {x: L*sin(th), y: L*cos(th)}}\n"
+      "cost: {lagrange: u^2}\n"
+      "boundary: {initial: {th: 0, om: 0}, final: {th: 0.6, om: 0}}\n");
+  Ocp o = ParseModel(path);
+  // th(t) = 0.3 t, compared at t = 1.3 with L = 1 (the model's numbers are parsed at CLN's precision).
+  auto at = [&](const GiNaC::ex& e) {
+    return GiNaC::ex_to<GiNaC::numeric>(e.subs(GiNaC::lst{o.z, o.c[0]}, GiNaC::lst{1.3, 1}).evalf()).to_double();
+  };
+  CAPTURE(o.y_guess[0], o.y_guess[2]);
+  CHECK(at(o.y_guess[0]) == Approx(std::sin(0.39)).epsilon(1e-14));
+  CHECK(at(o.y_guess[1]) == Approx(std::cos(0.39)).epsilon(1e-14));
+  CHECK(at(o.y_guess[2]) == Approx(0.3 * std::cos(0.39)).epsilon(1e-14));
+  CHECK(at(o.y_guess[3]) == Approx(-0.3 * std::sin(0.39)).epsilon(1e-14));
+}
