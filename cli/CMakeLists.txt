@@ -1,8 +1,8 @@
-# The `costate` command: gen, build, solve, plot.
-add_executable(costate main.cpp data_arguments.cpp solve_command.cpp other_commands.cpp track_command.cpp verify_command.cpp direct_command.cpp)
+# The `costate` command: argument parsing and printing over the run API (run/).
+add_executable(costate main.cpp solve_command.cpp other_commands.cpp track_command.cpp verify_command.cpp direct_command.cpp)
 target_compile_definitions(costate PRIVATE COSTATE_VERSION="${PROJECT_VERSION}")
 target_link_libraries(costate PRIVATE costate::roads)  # costate track (track_command.cpp)
-target_link_libraries(costate PRIVATE costate::symbolic costate::plugin costate::newton costate::adapters)
+target_link_libraries(costate PRIVATE costate::run)
 if(TARGET costate::idas)  # verify --shooting (adapters/idas, optional)
   target_link_libraries(costate PRIVATE costate::idas)
   target_compile_definitions(costate PRIVATE COSTATE_WITH_IDAS=1)

@@ -7,7 +7,10 @@
 #include <string>
 #include <utility>
 
+#include <filesystem>
+
 #include "costate/errors.hpp"
+#include "costate/run/run.hpp"
 
 namespace costate::cli {
 
@@ -30,6 +33,16 @@ inline std::optional<std::pair<std::string, std::string>> SplitNameValue(const s
 inline std::pair<std::string, std::string> SplitAssignment(const std::string& text, const std::string& option) {
   if (auto split = SplitNameValue(text)) return *split;
   throw InputError(option + " expects NAME=VALUE, got '" + text + "'");
+}
+
+// --data NAME=FILE, or an existing folder (solve, verify and direct). Throws InputError
+// "--data expects NAME=FILE or a folder, got '...'".
+inline DataSource ParseDataSource(const std::string& text) {
+  std::error_code error;
+  if (!text.empty() && std::filesystem::is_directory(text, error)) return {"", text};
+  const auto split = SplitNameValue(text);
+  if (!split) throw InputError("--data expects NAME=FILE or a folder, got '" + text + "'");
+  return {split->first, split->second};
 }
 
 }  // namespace costate::cli

@@ -12,6 +12,7 @@ int Solve(const std::vector<std::string>& args);
 int Plot(const std::vector<std::string>& args);
 int Track(const std::vector<std::string>& args);   // track_command.cpp: show, export, info
 int Verify(const std::vector<std::string>& args);  // verify_command.cpp: --shooting OUTDIR
+int VerifyDirect(const std::vector<std::string>& args);  // direct_command.cpp: verify --direct OUTDIR
 
 // Exit codes (documented in `costate --help`).
 constexpr int kExitConverged = 0;

@@ -60,6 +60,8 @@ solve options:
   -o, --output OUTDIR      where to write results (default: out/<model name>)
   --force                  overwrite an OUTDIR that already holds results
   --quiet                  do not print the iteration table
+  --progress               print one line per continuation step and start instead of the iteration table
+                           (iterations.log still has the table)
   --trace                  newton: also log every trial step (damping, contraction; for a rejected one the
                            unknown where the step is least linear, e.g. a barrier saturating at one node)
   --cache DIR              plugin cache directory (default: $COSTATE_CACHE_DIR or ~/.cache/costate)

@@ -1,7 +1,7 @@
 // `costate verify --shooting OUTDIR`: IDAS shooting verification of a solve's results (method.md
-// section 7, adapters/idas). Reads OUTDIR/summary.json (model file, constants, parameters) and
-// OUTDIR/solution.csv, rebuilds the plugin (cached), integrates the necessary conditions from the
-// nodes over windows of intervals, prints the defect per window, writes OUTDIR/verify_shooting.json.
+// section 7, adapters/idas). Loads the folder (run/output.hpp: model, constants, parameters,
+// solution), integrates the necessary conditions from the nodes over windows of intervals, prints
+// the defect per window, writes OUTDIR/verify_shooting.json.
 // Exit codes: 0 the max scaled defect is below the threshold, 1 it is not (or a window failed),
 // 2 bad input (missing files, unreadable summary, unknown names, a build without IDAS).
 #include <algorithm>
@@ -20,16 +20,10 @@
 
 #include "arguments.hpp"
 #include "commands.hpp"
-#include "data_arguments.hpp"
-#include "json_reader.hpp"
-#include "direct_command.hpp"
-#include "costate/data_table.hpp"
 #include "costate/did_you_mean.hpp"
 #include "costate/errors.hpp"
-#include "costate/problem.hpp"
-#include "costate/solution.hpp"
-#include "costate/symbolic/generator.hpp"
-#include "json_writer.hpp"
+#include "costate/run/json_writer.hpp"
+#include "costate/run/output.hpp"
 #ifdef COSTATE_WITH_IDAS
 #include "costate/idas/shooting_verification.hpp"
 #endif
@@ -51,7 +45,7 @@ struct VerifyArgs {
   double threshold = 1e-4;
   long max_steps = 50000;
   bool frozen_controls = false;
-  std::vector<DataArgument> data;
+  std::vector<DataSource> data;
   std::string interpolation = "linear";
   std::string cache;
   bool quiet = false;
@@ -91,7 +85,7 @@ VerifyArgs ParseVerifyArgs(const std::vector<std::string>& args) {
     } else if (arg == "--model") {
       a.model = value();
     } else if (arg == "--data") {
-      a.data.push_back(ParseDataArgument(value()));
+      a.data.push_back(ParseDataSource(value()));
     } else if (arg == "--interpolation") {
       a.interpolation = value();
     } else if (arg == "--cache") {
@@ -129,55 +123,15 @@ int Verify(const std::vector<std::string>& raw_args) {
   return kExitBadInput;
 #else
   const fs::path outdir(args.shooting);
-  const fs::path summary_path = outdir / "summary.json", solution_path = outdir / "solution.csv";
+  std::unique_ptr<SolvedOutput> solved;
   std::unique_ptr<ShootingVerification> check;
-  Solution solution;
-  std::string model_file, summary_hash;
-  symbolic::BuildResult build;
-  std::vector<std::string> notes;
   try {
-    for (const fs::path& p : {summary_path, solution_path})
-      if (!fs::exists(p)) throw InputError(p.string() + " does not exist (run costate solve -o " + outdir.string() + " first)");
-    const Json summary = ReadJsonFile(summary_path);
-    if (summary.type != Json::Type::kObject) throw InputError(summary_path.string() + ": not a JSON object");
-    model_file = ModelFileFromSummary(summary, summary_path, args.model, &summary_hash);
-    const symbolic::ModelSettings settings = symbolic::ReadSettings(model_file);
-    symbolic::BuildOptions build_options;
-    build_options.cache_dir = args.cache;
-    build = symbolic::BuildPlugin(model_file, build_options);
-    if (!build.cache_note.empty()) notes.push_back(build.cache_note);
-    Problem problem = Problem::Load(build.plugin_path, build.hash);
-    if (!summary_hash.empty() && summary_hash != build.hash)
-      notes.push_back("the model hash " + build.hash + " differs from the solve's " + summary_hash +
-                      " (model file or generator changed since the solve)");
-    if (const Json* status = summary.Find("status"); status && status->type == Json::Type::kString && status->string != "converged")
-      notes.push_back("the solve did not converge (status '" + status->string + "'): the defect measures its last iterate");
-
-    // Constants by name: the solve's values; a name the model does not know is an error.
-    std::vector<double> constants = problem.DefaultConstants();
-    if (const Json* c = summary.Find("constants"); c && c->type == Json::Type::kObject) {
-      std::vector<char> seen(constants.size(), 0);
-      for (const auto& [name, value] : c->object) {
-        const int k = problem.FindConstant(name);
-        if (k < 0)
-          throw InputError(summary_path.string() + ": unknown constant '" + name + "' of model '" + problem.Name() + "'" +
-                           Suggestion(name, problem.ConstantNames()));
-        if (value.type != Json::Type::kNumber)
-          throw InputError(summary_path.string() + ": constant '" + name + "' is not a number");
-        constants[k] = value.number;
-        seen[k] = 1;
-      }
-      for (size_t k = 0; k < seen.size(); ++k)
-        if (!seen[k]) notes.push_back("constant '" + problem.Constants()[k].name + "' not in the summary: its default");
-    } else {
-      notes.push_back("no constants in the summary: the model's defaults");
-    }
-
-    ShootingVerification::DataTables data = LoadDataTables(problem.DataNames(), settings.data, model_file, args.data, args.interpolation);
-
-    solution = Solution::ReadCsv(solution_path.string(), problem, &notes);
-    if (auto rho = ParametersFromSummary(summary, problem.ParamNames()); !rho.empty()) solution.rho = rho;
-
+    LoadOptions load;
+    load.model_file = args.model;
+    load.build.cache_dir = args.cache;
+    load.data = args.data;
+    load.interpolation = args.interpolation;
+    solved = std::make_unique<SolvedOutput>(LoadOutput(args.shooting, load));
     ShootingOptions options;
     options.window = args.window;
     options.rtol = args.rtol;
@@ -185,7 +139,7 @@ int Verify(const std::vector<std::string>& raw_args) {
     options.threshold = args.threshold;
     options.max_steps = args.max_steps;
     options.frozen_controls = args.frozen_controls;
-    check = std::make_unique<ShootingVerification>(problem, constants, std::move(data), options);
+    check = std::make_unique<ShootingVerification>(solved->model.GetProblem(), solved->constants, solved->tables, options);
   } catch (const symbolic::ModelError& e) {
     std::cerr << e.what() << "\n";
     return kExitBadInput;
@@ -193,6 +147,12 @@ int Verify(const std::vector<std::string>& raw_args) {
     std::cerr << "costate verify: " << e.what() << "\n";
     return kExitBadInput;
   }
+  const Solution& solution = solved->solution;
+  const std::vector<std::string>& notes = solved->notes;
+  const symbolic::BuildResult& build = solved->model.Build();
+  const std::string& model_file = solved->model.File();
+  const std::string& summary_hash = solved->summary_hash;
+  const std::string solution_path = solved->solution_path;
 
   ShootingReport report;
   try {
@@ -203,7 +163,7 @@ int Verify(const std::vector<std::string>& raw_args) {
   }
 
   if (!args.quiet) {
-    std::cout << "shooting verification of " << solution_path.string() << " (model " << build.model_name << ", "
+    std::cout << "shooting verification of " << solution_path << " (model " << build.model_name << ", "
               << solution.Intervals() << " intervals, window " << args.window << ", rtol " << args.rtol << ", atol "
               << args.atol << (args.frozen_controls ? ", the solution's controls frozen on each interval" : "") << ")\n";
     for (const std::string& note : notes) std::cout << "note: " << note << "\n";
@@ -218,7 +178,7 @@ int Verify(const std::vector<std::string>& raw_args) {
   j.Field("message", report.message);
   j.BeginObject("model").Field("name", build.model_name).Field("file", model_file).Field("hash", build.hash)
       .Field("summary_hash", summary_hash).EndObject();
-  j.Field("solution", solution_path.string());
+  j.Field("solution", solution_path);
   j.Field("intervals", solution.Intervals());
   j.BeginObject("options").Field("window", args.window).Field("rtol", args.rtol).Field("atol", args.atol)
       .Field("threshold", args.threshold).Field("max_steps", static_cast<double>(args.max_steps))

@@ -1,6 +1,6 @@
 # costate_plugin: the C ABI, the loader, Problem and the discretisation.
 add_library(costate_abi INTERFACE)
-target_include_directories(costate_abi INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(costate_abi INTERFACE $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 add_library(costate::abi ALIAS costate_abi)
 
 # Eigen stays out of the public headers (dense work inside the discretisation and data tables).
@@ -17,7 +17,7 @@ add_library(costate_plugin
   src/problem.cpp
   src/solution.cpp)
 add_library(costate::plugin ALIAS costate_plugin)
-target_include_directories(costate_plugin PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(costate_plugin PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(costate_plugin PUBLIC costate::abi ${CMAKE_DL_LIBS} PRIVATE Eigen3::Eigen)
 # The intervals of a residual or Jacobian are evaluated in parallel (Discretisation::ForEachInterval);
 # OMP_NUM_THREADS=1 makes it serial. Without OpenMP the loop is serial and nothing else changes.

@@ -22,6 +22,6 @@ add_library(costate_roads STATIC
   src/track.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/embedded_tracks.cpp)
 add_library(costate::roads ALIAS costate_roads)
-target_include_directories(costate_roads PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(costate_roads PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(costate_roads PUBLIC costate::plugin PRIVATE yaml-cpp Eigen3::Eigen)
 target_compile_options(costate_roads PRIVATE -Wall -Wextra)

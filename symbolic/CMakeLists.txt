@@ -18,7 +18,7 @@ add_library(costate_symbolic STATIC
   ${CMAKE_CURRENT_BINARY_DIR}/generator_id.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/abi_header.cpp)
 add_library(costate::symbolic ALIAS costate_symbolic)
-target_include_directories(costate_symbolic PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+target_include_directories(costate_symbolic PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(costate_symbolic PUBLIC PkgConfig::GINAC PRIVATE costate::abi yaml-cpp Threads::Threads)
 if(COSTATE_SANITIZE)

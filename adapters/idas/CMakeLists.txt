@@ -25,6 +25,7 @@ target_link_libraries(costate_idas
   PUBLIC costate::plugin
   PRIVATE SUNDIALS::idas SUNDIALS::nvecserial SUNDIALS::sunmatrixsparse SUNDIALS::sunlinsolklu Eigen3::Eigen)
 target_compile_features(costate_idas PUBLIC cxx_std_17)
+costate_package_dependency("find_dependency(SUNDIALS 6.4 CONFIG COMPONENTS idas nvecserial sunmatrixsparse sunlinsolklu)")
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   target_compile_options(costate_idas PRIVATE -Wall -Wextra -Wpedantic)
 endif()

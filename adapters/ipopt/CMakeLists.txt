@@ -37,6 +37,7 @@ if(costate_ipopt_real)
   # Ipopt's headers need HAVE_CSTDDEF (pkg-config passes it too; architecture.md "pitfalls").
   target_compile_definitions(costate_ipopt PRIVATE HAVE_CSTDDEF)
   target_compile_definitions(costate_ipopt PUBLIC COSTATE_HAVE_IPOPT=1)
+  costate_package_dependency("pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)")
 else()
   target_compile_definitions(costate_ipopt PRIVATE COSTATE_IPOPT_UNAVAILABLE_REASON="${costate_ipopt_reason}")
 endif()

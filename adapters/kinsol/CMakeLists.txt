@@ -30,6 +30,7 @@ if(costate_kinsol_real)
   target_link_libraries(costate_kinsol PRIVATE SUNDIALS::kinsol SUNDIALS::nvecserial SUNDIALS::sunmatrixsparse
                                                SUNDIALS::sunlinsolklu)
   target_compile_definitions(costate_kinsol PUBLIC COSTATE_HAVE_KINSOL=1)
+  costate_package_dependency("find_dependency(SUNDIALS 6.4 CONFIG COMPONENTS kinsol nvecserial sunmatrixsparse sunlinsolklu)")
 else()
   target_compile_definitions(costate_kinsol PRIVATE COSTATE_KINSOL_UNAVAILABLE_REASON="${costate_kinsol_reason}")
 endif()

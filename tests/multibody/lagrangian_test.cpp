@@ -10,6 +10,7 @@
 #include "costate/discretisation.hpp"
 #include "costate/newton/continuation.hpp"
 #include "costate/newton/newton_solver.hpp"
+#include "costate/run/run.hpp"
 #include "costate/symbolic/ocp.hpp"
 
 using costate::symbolic::Ocp;
@@ -409,52 +410,35 @@ TEST_CASE("the pendulum in independent coordinates converges from its own guess 
   // conditions and the guess in the angle, solved from the model file's guess with its own
   // continuation (a soft rod stiffened to alpha = 1e3). Its optimum must be pendulum_natural's on
   // the same mesh (only the parametrisation of the final end differs), which is reached from the
-  // mapped optimum of the minimal coordinate.
-  costate::symbolic::BuildOptions options;
-  options.cache_dir = COSTATE_TEST_CACHE_DIR;
-  const std::string model = std::string(COSTATE_EXAMPLES_DIR) + "/multibody/pendulum.yaml";
-  const auto build = costate::symbolic::BuildPlugin(model, options);
-  costate::Problem problem = costate::Problem::Load(build.plugin_path, build.hash);
-  const costate::Mesh mesh = costate::Mesh::Uniform(400, problem.MeshBegin(), problem.MeshEnd());
-  costate::Discretisation disc(problem, mesh);
-  std::vector<double> z;
-  REQUIRE(disc.InitialGuess(&z).ok());
-  std::vector<costate::ContinuationPhase> phases;
-  for (const auto& p : costate::symbolic::ReadSettings(model).continuation) {
-    costate::ContinuationPhase phase{p.name, {}, p.step};
-    for (const auto& b : p.blends)
-      phase.parameters.push_back({b.constant, b.start, b.end, b.geometric ? costate::Blend::kGeometric : costate::Blend::kLinear});
-    phases.push_back(phase);
-  }
-  REQUIRE(phases.size() == 1);
-  costate::NewtonSolver solver;
-  costate::NewtonSummary last;
-  costate::ContinuationCallbacks callbacks;
-  callbacks.set_parameter = [&](const std::string& name, double value, std::string*) {
-    disc.SetConstant(name, value);
-    return true;
-  };
-  callbacks.solve_from = costate::NewtonSolveFrom(&solver, &disc, &last);
-  const costate::ContinuationSummary summary = costate::RunContinuation({}, phases, callbacks, &z);
-  INFO(summary.FullReport());
-  REQUIRE(summary.Completed());
-  REQUIRE(last.Converged());
-  CHECK(summary.total_iterations <= 250);  // 192 today
-  costate::ObjectiveValue j;
-  REQUIRE(disc.Objective(z.data(), &j).ok());
+  // mapped optimum of the minimal coordinate. Solved as `costate solve` does (run/run.hpp), with
+  // default settings.
+  costate::symbolic::BuildOptions build;
+  build.cache_dir = COSTATE_TEST_CACHE_DIR;
+  const costate::Model model = costate::Model::FromFile(std::string(COSTATE_EXAMPLES_DIR) + "/multibody/pendulum.yaml", build);
+  REQUIRE(model.Settings().continuation.size() == 1);
+  costate::RunOptions options;
+  options.intervals = 400;
+  const costate::RunResult result = costate::Solve(model, options);
+  const costate::Summary& summary = result.summary;
+  INFO(summary.message);
+  REQUIRE(summary.Converged());
+  CHECK(summary.start_used == "guess");
+  // 161 to 266 measured: the count follows the bytes of the generated code (GiNaC's term order
+  // differs between generator builds), mostly through the one rejected step, which may cost up to
+  // the Newton's 200 iterations before the driver halves it.
+  CHECK(summary.total_iterations <= 400);
+  const double j = summary.objective.total;
 
   Chain chain{{1.0}, {1.0}, {"theta"}, {"omega"}, {"x1"}, {"y1"}, {"vx"}, {"vy"}};
   auto rho = [](const double* y) { return std::vector<double>{std::atan2(y[0], y[1]), std::hypot(y[0], y[1]), 0.0}; };
   const ChainComparison reference = CompareChain("pendulum_theta", "pendulum_natural", chain, 400, 1e3, rho);
-  CHECK(j.total == Approx(reference.j_natural[0]).epsilon(1e-9));
-  CHECK(j.total == Approx(4.792061).epsilon(1e-6));  // pendulum_natural.yaml's comment
+  CHECK(j == Approx(reference.j_natural[0]).epsilon(1e-9));
+  CHECK(j == Approx(4.792061).epsilon(1e-6));  // pendulum_natural.yaml's comment
   // The rod stays within the compliance of alpha = 1e3 of its length at every node.
   double drift = 0;
-  for (int node = 0; node <= mesh.Intervals(); ++node) {
-    const double* y = z.data() + disc.NodeOffset(node);
-    drift = std::max(drift, std::fabs(std::hypot(y[0], y[1]) - 1.0));
-  }
+  for (int node = 0; node <= result.solution.Intervals(); ++node)
+    drift = std::max(drift, std::fabs(std::hypot(result.solution.State(node, 0), result.solution.State(node, 1)) - 1.0));
   CHECK(drift < 1e-3);
-  WARN("independent-coordinate pendulum: J = " << j.total << " (natural from the mapped optimum " << reference.j_natural[0]
+  WARN("independent-coordinate pendulum: J = " << j << " (natural from the mapped optimum " << reference.j_natural[0]
                                                << "), " << summary.total_iterations << " iterations, rod drift " << drift);
 }

@@ -70,16 +70,12 @@ SolveResult IpoptBackend::DoSolve(NonlinearSystem& system, std::vector<double>* 
                 "solver 'ipopt' solves the direct transcription of an optimal control problem: it needs a "
                 "costate::Discretisation, not a general nonlinear system");
   const Problem& problem = disc->GetProblem();
-  if (problem.NumData() > 0 && data_.empty())
-    return done(SolveStatus::kInvalidInput,
-                "solver 'ipopt': model '" + problem.Name() + "' has data functions, whose tables the Discretisation "
-                "does not expose; give them with IpoptBackend::SetDataTables");
   try {
     if (z->empty()) *z = disc->InitialGuess();
     if (static_cast<int>(z->size()) != disc->Size())
       return done(SolveStatus::kInvalidInput, "the start has " + std::to_string(z->size()) + " values, the system " +
                                                   std::to_string(disc->Size()));
-    DirectTranscription nlp(problem, disc->GetMesh(), data_, disc->Constants(), options_.control_bounds, options_.bound_margin);
+    DirectTranscription nlp(problem, disc->GetMesh(), disc->Tables(), disc->Constants(), options_.control_bounds, options_.bound_margin);
     // Start: the states and rho of z, the controls of the discretisation's warm start (the guess or
     // the last solve), else the model's guess.
     std::vector<double> w;

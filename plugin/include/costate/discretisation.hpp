@@ -131,6 +131,7 @@ class Discretisation final : public NonlinearSystem {
   static SizeEstimate Estimate(const Problem& problem, double intervals);
 
   const Problem& GetProblem() const { return problem_; }
+  const DataTables& Tables() const { return data_; }  // the data functions' tables
   const Mesh& GetMesh() const { return mesh_; }
   const DiscretisationOptions& Options() const { return options_; }
   int NumIntervals() const { return mesh_.Intervals(); }

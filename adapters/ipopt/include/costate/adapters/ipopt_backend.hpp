@@ -13,8 +13,7 @@
 //   costate::SolveResult r = ipopt.Solve(discretisation, &z);  // r.backend_code_name: "Solve_Succeeded", ...
 //
 // Needs the system to be a costate::Discretisation (the NLP is built from its Problem, Mesh and
-// constants). A model with data functions needs the tables, which the Discretisation does not
-// expose: SetDataTables gives them (else Solve returns InvalidInput).
+// constants and data tables).
 #pragma once
 
 #include <string>
@@ -36,7 +35,6 @@ class IpoptBackend final : public SolverBackend {
 
   DirectOptions& options() { return options_; }
   const DirectOptions& options() const { return options_; }
-  void SetDataTables(DirectTranscription::DataTables data) { data_ = std::move(data); }
   // The last direct result (NLP variables, multipliers, solution).
   const DirectResult& LastResult() const { return last_; }
 
@@ -45,7 +43,6 @@ class IpoptBackend final : public SolverBackend {
 
  private:
   DirectOptions options_;
-  DirectTranscription::DataTables data_;
   DirectResult last_;
 };
 

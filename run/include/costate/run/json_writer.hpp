@@ -1,4 +1,4 @@
-// A minimal JSON writer for summary.json (objects, arrays, strings, numbers, booleans).
+// A minimal JSON writer for summary.json and the verification reports (objects, arrays, strings, numbers, booleans).
 #pragma once
 
 #include <cmath>
@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-namespace costate::cli {
+namespace costate {
 
 class JsonWriter {
  public:
@@ -68,4 +68,4 @@ class JsonWriter {
   std::vector<bool> first_;
 };
 
-}  // namespace costate::cli
+}  // namespace costate

@@ -1,41 +1,30 @@
-#include "data_arguments.hpp"
-
+// RunOptions::data: the tables of a model's data functions (run.hpp, LoadDataTables).
 #include <filesystem>
 
-#include "arguments.hpp"
 #include "costate/errors.hpp"
+#include "costate/run/run.hpp"
 
-namespace costate::cli {
+namespace costate {
 
 namespace fs = std::filesystem;
 
-DataArgument ParseDataArgument(const std::string& text) {
-  std::error_code error;
-  if (!text.empty() && fs::is_directory(text, error)) return {"", text};
-  const auto split = SplitNameValue(text);
-  if (!split) throw InputError("--data expects NAME=FILE or a folder, got '" + text + "'");
-  return {split->first, split->second};
-}
-
-std::map<std::string, DataTable> LoadDataTables(const std::vector<std::string>& names,
-                                                const std::vector<symbolic::DataSetting>& declared,
-                                                const std::string& model_file,
-                                                const std::vector<DataArgument>& arguments,
+std::map<std::string, DataTable> LoadDataTables(const Model& model, const std::vector<DataSource>& sources,
                                                 const std::string& interpolation) {
+  const std::vector<std::string> names = model.GetProblem().DataNames();
   std::map<std::string, std::pair<std::string, std::string>> files;  // name -> (file, interpolation)
-  for (const auto& d : declared)
+  for (const auto& d : model.Settings().data)
     if (!d.file.empty())
-      files[d.name] = {(fs::path(model_file).parent_path() / d.file).string(),
+      files[d.name] = {(fs::path(model.File()).parent_path() / d.file).string(),
                        d.interpolation.empty() ? "linear" : d.interpolation};
-  for (const DataArgument& argument : arguments) {
-    if (!argument.name.empty()) {
-      files[argument.name] = {argument.file, interpolation};
+  for (const DataSource& source : sources) {
+    if (!source.name.empty()) {
+      files[source.name] = {source.file, interpolation};
       continue;
     }
     std::string wanted;
     int found = 0;
     for (const std::string& name : names) {
-      const fs::path file = fs::path(argument.file) / (name + ".csv");
+      const fs::path file = fs::path(source.file) / (name + ".csv");
       wanted += (wanted.empty() ? "" : ", ") + name + ".csv";
       if (fs::exists(file)) {
         files[name] = {file.string(), interpolation};
@@ -43,12 +32,12 @@ std::map<std::string, DataTable> LoadDataTables(const std::vector<std::string>& 
       }
     }
     if (found == 0)
-      throw InputError("--data " + argument.file + ": the folder holds none of the model's data tables (" +
+      throw InputError("--data " + source.file + ": the folder holds none of the model's data tables (" +
                        (wanted.empty() ? std::string("the model declares no data functions") : wanted) + ")");
   }
   for (const std::string& name : names)
     if (!files.count(name))
-      throw InputError("no table for data function '" + name + "' of " + model_file + " (--data " + name +
+      throw InputError("no table for data function '" + name + "' of " + model.File() + " (--data " + name +
                        "=FILE, or --data DIR with " + name + ".csv in DIR)");
   std::map<std::string, DataTable> tables;
   for (const auto& [name, spec] : files) {
@@ -61,4 +50,4 @@ std::map<std::string, DataTable> LoadDataTables(const std::vector<std::string>& 
   return tables;
 }
 
-}  // namespace costate::cli
+}  // namespace costate

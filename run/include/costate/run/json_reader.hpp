@@ -1,5 +1,5 @@
-// A small JSON reader for summary.json (objects, arrays, strings, numbers, true/false/null),
-// shared by `costate verify --shooting` and `--direct`.
+// A small JSON reader (objects, arrays, strings, numbers, true/false/null) for the files costate
+// writes (summary.json), read back by run/output.hpp.
 #pragma once
 
 #include <cctype>
@@ -13,7 +13,7 @@
 
 #include "costate/errors.hpp"
 
-namespace costate::cli {
+namespace costate {
 
 struct Json {
   enum class Type { kNull, kBool, kNumber, kString, kArray, kObject } type = Type::kNull;
@@ -168,40 +168,4 @@ inline Json ReadJsonFile(const std::filesystem::path& path) {
   return JsonParser(buffer.str(), path.string()).Parse();
 }
 
-// The boundary parameters of a summary.json ("parameters": {name: value}) in the order of
-// `names`; empty unless every name has a number (a partial set would mix two solutions).
-inline std::vector<double> ParametersFromSummary(const Json& summary, const std::vector<std::string>& names) {
-  const Json* params = summary.Find("parameters");
-  if (!params || params->type != Json::Type::kObject) return {};
-  std::vector<double> rho(names.size());
-  for (size_t k = 0; k < names.size(); ++k) {
-    const Json* value = params->Find(names[k]);
-    if (!value || value->type != Json::Type::kNumber) return {};
-    rho[k] = value->number;
-  }
-  return rho;
-}
-
-// The model file of a solve and its hash, from OUTDIR/summary.json ("model": {"file", "hash"}),
-// or `explicit_model` (--model) when given. Throws InputError when there is no file or it is missing.
-inline std::string ModelFileFromSummary(const Json& summary, const std::filesystem::path& summary_path,
-                                        const std::string& explicit_model, std::string* summary_hash) {
-  const Json* model = summary.Find("model");
-  if (const Json* hash = model ? model->Find("hash") : nullptr; hash && hash->type == Json::Type::kString)
-    *summary_hash = hash->string;
-  std::string model_file = explicit_model;
-  if (model_file.empty()) {
-    const Json* file = model ? model->Find("file") : nullptr;
-    if (!file || file->type != Json::Type::kString)
-      throw InputError(summary_path.string() + ": no model.file (give the model with --model FILE)");
-    model_file = file->string;
-  }
-  std::error_code ec;  // a name the system refuses (too long, ...) is reported like a missing file
-  if (!std::filesystem::exists(model_file, ec))
-    throw InputError("model file " + model_file + " (from " + (explicit_model.empty() ? summary_path.string() : "--model") +
-                     ") does not exist" + (ec ? " (" + ec.message() + ")" : std::string()) +
-                     "; run from the directory of the solve or give --model FILE");
-  return model_file;
-}
-
-}  // namespace costate::cli
+}  // namespace costate
