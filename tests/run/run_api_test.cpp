@@ -1,0 +1,119 @@
+// The run API (run/run.hpp, run/output.hpp): what `costate solve` and `costate verify` are built on.
+#include <catch2/catch.hpp>
+
+#include <atomic>
+#include <filesystem>
+#include <sstream>
+#include <string>
+
+#include "costate/errors.hpp"
+#include "costate/run/output.hpp"
+#include "costate/run/run.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+costate::Model Example(const std::string& name) {
+  costate::symbolic::BuildOptions build;
+  build.cache_dir = COSTATE_TEST_CACHE_DIR;
+  return costate::Model::FromFile(std::string(COSTATE_EXAMPLES_DIR) + "/" + name + ".yaml", build);
+}
+
+std::string Folder(const std::string& name) {
+  const fs::path dir = fs::path(COSTATE_TEST_TMP_DIR) / name;
+  fs::remove_all(dir);
+  return dir.string();
+}
+
+}  // namespace
+
+TEST_CASE("a run's folder loads back with its constants, parameters and solution, and restarts converged", "[run]") {
+  const costate::Model model = Example("pendulum_theta");  // a free final angle: one boundary parameter
+  costate::RunOptions options;
+  options.constants = {{"tau_epsilon", 2e-3}};
+  const costate::RunResult result = costate::Solve(model, options);
+  REQUIRE(result.summary.Converged());
+  REQUIRE(result.summary.parameters.size() == 1);
+  const std::string folder = Folder("pendulum");
+  costate::CheckOutputFolder(folder, false);
+  costate::PrepareOutputFolder(folder);
+  costate::WriteResults(result, folder);
+  CHECK_THROWS_WITH(costate::CheckOutputFolder(folder, false),
+                    folder + " already holds results; choose another -o OUTDIR or pass --force to overwrite");
+
+  const costate::SolvedOutput solved = costate::LoadOutput(folder, {"", {COSTATE_TEST_CACHE_DIR}, {}, "linear"});
+  CHECK(solved.status == "converged");
+  CHECK(solved.summary_hash == model.Build().hash);
+  CHECK(solved.constants[model.GetProblem().ConstantIndex("tau_epsilon")] == 2e-3);
+  REQUIRE(solved.solution.rho.size() == 1);
+  CHECK(solved.solution.rho[0] == result.summary.parameters[0].second);  // 17 digits round trip exactly
+  CHECK(solved.solution.y == result.solution.y);
+  CHECK(solved.solution.nodes == result.solution.nodes);
+
+  // The converged folder as a start: its parameters come from the summary beside the CSV.
+  std::vector<std::string> notes;
+  options.guess = costate::ReadGuess(solved.solution_path, model.GetProblem(), &notes);
+  const costate::RunResult again = costate::Solve(model, options);
+  REQUIRE(again.summary.Converged());
+  CHECK(again.summary.start_used == "file");
+  CHECK(again.summary.total_iterations <= 1);
+  CHECK(again.summary.objective.total == Approx(result.summary.objective.total).epsilon(1e-12));
+}
+
+TEST_CASE("bad input to a run is an InputError before anything is solved", "[run]") {
+  const costate::Model model = Example("pendulum_theta");
+  costate::RunOptions options;
+  options.constants = {{"tau_epsilo", 1e-3}};
+  CHECK_THROWS_WITH(costate::Run(model, options), "unknown constant 'tau_epsilo' (did you mean 'tau_epsilon'?)");
+  options.constants.clear();
+  options.solver = "kinsl";
+  CHECK_THROWS_WITH(costate::Run(model, options), "unknown solver 'kinsl' (did you mean 'kinsol'?)");
+  options.solver = "newton";
+  options.solver_options = {{"tolerance", "-1"}};
+  CHECK_THROWS_AS(costate::Run(model, options), costate::InputError);
+  CHECK_THROWS_WITH(costate::Model::FromFile("no/such/model.yaml"), "no/such/model.yaml: error: no such model file");
+}
+
+TEST_CASE("a run stops at its interrupt flag or time limit with its own status and the last iterate", "[run]") {
+  // The natural-coordinate swing-up through its stiffening continuation: about 200 iterations.
+  const costate::Model model = Example("multibody/pendulum");
+  costate::RunOptions options;
+  options.intervals = 400;
+  std::atomic<bool> stop{true};
+  options.interrupt = &stop;
+  costate::RunResult result = costate::Solve(model, options);
+  CHECK(result.summary.status == costate::RunStatus::kInterrupted);
+  CHECK(result.summary.message == "interrupted by a signal (SIGINT or SIGTERM) after 0 iterations");
+  CHECK(result.solution.Intervals() == 400);
+
+  options.interrupt = nullptr;
+  options.time_limit = 0.05;
+  std::ostringstream progress;
+  options.progress = &progress;
+  result = costate::Solve(model, options);
+  CHECK(result.summary.status == costate::RunStatus::kTimeLimitReached);
+  CHECK(std::string(costate::ToString(result.summary.status)) == "time limit reached");
+  CHECK(result.summary.message.rfind("the time limit of 0.05 s was reached after ", 0) == 0);
+  CHECK(result.summary.sensitivity.empty());  // only a converged run has them
+}
+
+TEST_CASE("progress has one line per continuation step, and the summary lists the same steps", "[run]") {
+  const costate::Model model = Example("multibody/pendulum");
+  costate::RunOptions options;
+  options.intervals = 100;
+  std::ostringstream progress, log;
+  options.progress = &progress;
+  options.log = &log;
+  const costate::RunResult result = costate::Solve(model, options);
+  REQUIRE(result.summary.Converged());
+  int step_lines = 0;
+  std::istringstream lines(progress.str());
+  for (std::string line; std::getline(lines, line);)
+    if (line.rfind("continuation phase 0 (stiffen the rod)", 0) == 0) ++step_lines;
+  CHECK(step_lines == static_cast<int>(result.summary.continuation_steps.size()));
+  CHECK(step_lines >= 2);
+  // The log has the iterations too; the progress none of them.
+  CHECK(log.str().size() > progress.str().size());
+  CHECK(progress.str().find("newton:") == std::string::npos);
+}
