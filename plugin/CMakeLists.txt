@@ -7,6 +7,7 @@ add_library(costate::abi ALIAS costate_abi)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 
 add_library(costate_plugin
+  src/control_solver.cpp
   src/csv.cpp
   src/data_table.cpp
   src/did_you_mean.cpp

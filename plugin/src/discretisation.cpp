@@ -5,9 +5,9 @@
 #include <Eigen/SparseQR>
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <limits>
 #include <numeric>
+#include <optional>
 #include <stdexcept>
 #include <utility>
 
@@ -15,7 +15,9 @@
 #include <omp.h>
 #endif
 
+#include "costate/control_solver.hpp"
 #include "costate/did_you_mean.hpp"
+#include "costate/plugin_output.hpp"
 #include "costate/errors.hpp"
 
 namespace costate {
@@ -23,47 +25,6 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-std::string Num(double v) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.6g", v);
-  return buffer;
-}
-
-int FirstNonFinite(const double* v, int n) {
-  for (int i = 0; i < n; ++i)
-    if (!std::isfinite(v[i])) return i;
-  return -1;
-}
-
-double MaxAbs(const double* v, int n) {
-  double a = 0.0;
-  for (int i = 0; i < n; ++i) a = std::max(a, std::fabs(v[i]));
-  return a;
-}
-
-// The common check after every evaluator call (plugin convention: 0 ok, >0 recoverable, <0
-// unrecoverable; a non-finite output is recoverable). `name_of(entry)` returns the row's name and
-// an optional detail ("eval_dn_dy, d/d lambda_x"), `where()` the mesh point; both are only called
-// on failure, so the hot path formats no strings.
-template <class NameOf, class Where>
-EvalStatus CheckOutput(int rc, const double* out, int count, const char* fn, const NameOf& name_of, const Where& where) {
-  const int bad = FirstNonFinite(out, count);
-  if (rc == 0 && bad < 0) return {};
-  EvalStatus st;
-  if (rc < 0) {
-    st.code = rc;
-    st.message = std::string(fn) + " failed with code " + std::to_string(rc) + where() + " (unrecoverable)";
-    return st;
-  }
-  st.code = rc > 0 ? rc : COSTATE_NONFINITE;
-  if (bad >= 0) {
-    const std::pair<std::string, std::string> name = name_of(bad);
-    st.message = "non-finite value in " + name.first + where() + (name.second.empty() ? "" : " (" + name.second + ")");
-  } else {
-    st.message = std::string(fn) + " reported a recoverable failure (code " + std::to_string(rc) + ")" + where();
-  }
-  return st;
-}
 
 // EstimateCostates: the weight of the costate rows and boundary conditions against the control
 // equations (large: those hold almost exactly, only the fit of g is traded), and of the Tikhonov term
@@ -71,18 +32,13 @@ EvalStatus CheckOutput(int rc, const double* out, int count, const char* fn, con
 constexpr double kCostateRowWeight = 1e3;
 constexpr double kCostateTikhonov = 1e-9;
 
-EvalStatus Failure(int code, std::string message) {
-  EvalStatus st;
-  st.code = code;
-  st.message = std::move(message);
-  return st;
-}
 
 }  // namespace
 
 // Per-evaluation buffers, sized once (a per-thread copy will make interval evaluation parallel).
 struct Discretisation::Workspace {
-  std::vector<double> ybar, delta, u, u_trial, u_best, g, g_trial, du, zeros_u, guess, u_bounds;
+  std::vector<double> ybar, delta, u, u_trial, u_best, g, zeros_u, guess;
+  std::optional<ControlSolver> controls;  // g(ybar, u) = 0 within the bounds
   std::vector<double> mv, dmv, dndy, dndu, dgdy, dgdu, block_m, block_d, out;
   Eigen::MatrixXd G, B;
   Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> dudy;
@@ -118,8 +74,8 @@ Discretisation::Discretisation(Problem problem, Mesh mesh, DataTables data, Disc
   const double begin = problem_.MeshBegin(), end = problem_.MeshEnd(constants_);
   const double tol = 1e-12 * std::max({std::fabs(begin), std::fabs(end), end - begin});
   if (std::fabs(mesh_.Begin() - begin) > tol || std::fabs(mesh_.End() - end) > tol)
-    throw InputError("the mesh spans [" + Num(mesh_.Begin()) + ", " + Num(mesh_.End()) + "] but model '" +
-                     problem_.Name() + "' is posed on [" + Num(begin) + ", " + Num(end) + "]" +
+    throw InputError("the mesh spans [" + ShortNumber(mesh_.Begin()) + ", " + ShortNumber(mesh_.End()) + "] but model '" +
+                     problem_.Name() + "' is posed on [" + ShortNumber(begin) + ", " + ShortNumber(end) + "]" +
                      (problem_.FreeFinal() ? " (free final value: the normalised domain)" : ""));
   if (options_.control_max_iterations < 1 || !(options_.control_tolerance > 0.0) || !(options_.scaling_threshold > 0.0) ||
       options_.threads < 0 || options_.angle_samples < 2)
@@ -168,8 +124,6 @@ std::unique_ptr<Discretisation::Workspace> Discretisation::MakeWorkspace() const
   ws.u_best.resize(m_);
   ws.curvature_direction = Eigen::VectorXd::Zero(m_);
   ws.g.resize(m_);
-  ws.g_trial.resize(m_);
-  ws.du.resize(m_);
   ws.zeros_u.assign(m_, 0.0);
   ws.guess.resize(ny_ + m_);
   ws.mv.resize(problem_.Pattern(Block::kM).nnz());
@@ -182,6 +136,7 @@ std::unique_ptr<Discretisation::Workspace> Discretisation::MakeWorkspace() const
                                problem_.Pattern(Block::kBcRho).nnz(), problem_.Pattern(Block::kA).nnz()});
   ws.out.resize(std::max({bc_nnz, nc_, 2, ny_ + r_}));
   ws.G.resize(m_, m_);
+  ws.controls.emplace(problem_, ControlSolverOptions{options_.control_max_iterations, options_.control_tolerance, false});
   ws.B.resize(m_, ny_);
   ws.dudy.resize(m_, ny_);
   if (momentum_form_) {
@@ -231,7 +186,7 @@ EvalStatus Discretisation::ForEachInterval(const std::function<EvalStatus(int k,
       try {
         st = body(k, ws);
       } catch (const std::exception& e) {  // an exception must not leave an OpenMP region
-        st = Failure(COSTATE_NONFINITE, std::string("evaluation threw on interval ") + std::to_string(k) + ": " + e.what());
+        st = EvalFailure(COSTATE_NONFINITE, std::string("evaluation threw on interval ") + std::to_string(k) + ": " + e.what());
       }
       if (!st.ok()) {
         status[t] = st;
@@ -260,8 +215,8 @@ void Discretisation::CheckDataTables() const {
       throw InputError("no table for data function '" + name + "' of model '" + problem_.Name() + "'");
     const DataTable& t = it->second;
     if (!t.Covers(mesh_.Begin()) || !t.Covers(mesh_.End()))
-      throw InputError("the table for data function '" + name + "' (" + t.Origin() + ") covers [" + Num(t.Begin()) +
-                       ", " + Num(t.End()) + "] but the mesh spans [" + Num(mesh_.Begin()) + ", " + Num(mesh_.End()) + "]");
+      throw InputError("the table for data function '" + name + "' (" + t.Origin() + ") covers [" + ShortNumber(t.Begin()) +
+                       ", " + ShortNumber(t.End()) + "] but the mesh spans [" + ShortNumber(mesh_.Begin()) + ", " + ShortNumber(mesh_.End()) + "]");
   }
 }
 
@@ -467,7 +422,7 @@ void Discretisation::BuildPattern() {
 // Names.
 
 std::string Discretisation::PointLabel(double z) const {
-  return (problem_.FreeFinal() ? "normalised " : "") + problem_.Independent() + " = " + Num(z);
+  return (problem_.FreeFinal() ? "normalised " : "") + problem_.Independent() + " = " + ShortNumber(z);
 }
 
 namespace {
@@ -528,12 +483,12 @@ void Discretisation::SetConstant(int index, double value) {
   if (index < 0 || index >= nc_)
     throw std::out_of_range("SetConstant: index " + std::to_string(index) + " of " + std::to_string(nc_) + " constants");
   if (!std::isfinite(value))
-    throw InputError("constant '" + problem_.Constants()[index].name + "' must be finite (got " + Num(value) + ")");
+    throw InputError("constant '" + problem_.Constants()[index].name + "' must be finite (got " + ShortNumber(value) + ")");
   if (index == problem_.DomainConstant() &&
       std::fabs(value - mesh_.End()) > 1e-12 * std::max(std::fabs(value), std::fabs(mesh_.End())))
-    throw InputError("constant '" + problem_.Constants()[index].name + "' is the end of the domain, " + Num(mesh_.End()) +
+    throw InputError("constant '" + problem_.Constants()[index].name + "' is the end of the domain, " + ShortNumber(mesh_.End()) +
                      " on this mesh: it is set before the mesh is built (costate solve --set " +
-                     problem_.Constants()[index].name + "=" + Num(value) + "), not afterwards (got " + Num(value) + ")");
+                     problem_.Constants()[index].name + "=" + ShortNumber(value) + "), not afterwards (got " + ShortNumber(value) + ")");
   constants_[index] = value;
 }
 
@@ -594,7 +549,7 @@ EvalStatus Discretisation::GuessAt(double z, const double* d, const double* dd, 
   p.d = d;
   p.dd = dd;
   const int rc = problem_.Model().eval_guess(&p, out);
-  return CheckOutput(
+  return CheckPluginOutput(
       rc, out, ny_ + m_, "eval_guess",
       [&](int e) {
         return std::make_pair(e < ny_ ? "the guess of " + YName(problem_, e)
@@ -608,7 +563,7 @@ EvalStatus Discretisation::ParamGuess(const double* y0, const double* yN, double
   if (r_ == 0) return {};
   const costate_boundary_point bp = BoundaryPoint(y0, yN, nullptr);
   const int rc = problem_.Model().eval_param_guess(&bp, rho);
-  return CheckOutput(
+  return CheckPluginOutput(
       rc, rho, r_, "eval_param_guess",
       [&](int e) { return std::make_pair("the guess of rho '" + problem_.ParamNames()[e] + "'", std::string()); },
       [] { return std::string(); });
@@ -626,7 +581,7 @@ EvalStatus Discretisation::SolveControls(int k, Workspace& ws) {
   if (problem_.GetControlMode() == ControlMode::kClosedForm) {
     p.u = nullptr;
     const int rc = model.eval_u_closed(&p, ws.u.data());
-    EvalStatus st = CheckOutput(rc, ws.u.data(), m_, "eval_u_closed", control_name, where);
+    EvalStatus st = CheckPluginOutput(rc, ws.u.data(), m_, "eval_u_closed", control_name, where);
     p.u = ws.u.data();
     if (!st.ok()) return st;
     std::copy(ws.u.begin(), ws.u.end(), warm);
@@ -662,10 +617,9 @@ EvalStatus Discretisation::SolveControls(int k, Workspace& ws) {
   return RecordMinimum(k, ws, curvature, below);
 }
 
-// The start of the inner Newton into ws.u (and ws.u_bounds): the interval's warm start, the
+// The start of the inner Newton into ws.u (the bounds into ws.controls): the interval's warm start, the
 // model's guess where there is none yet, moved strictly inside the control bounds.
 EvalStatus Discretisation::ControlStart(int k, Workspace& ws, bool* bounded) {
-  const costate_model& model = problem_.Model();
   costate_point& p = ws.point;
   double* warm = warm_u_.data() + static_cast<size_t>(k) * m_;
   auto where = [&] { return " on interval " + std::to_string(k) + " (" + PointLabel(ws.zbar) + ")"; };
@@ -676,32 +630,9 @@ EvalStatus Discretisation::ControlStart(int k, Workspace& ws, bool* bounded) {
     for (int i = 0; i < m_; ++i)
       if (!std::isfinite(warm[i])) warm[i] = ws.guess[ny_ + i];
   }
-  // Bounded controls (abi.h eval_u_bounds; NULL: unbounded). A barrier's P'(u) = r has its only
-  // root inside the bounds and tan has others outside (method.md section 5), so the iteration
-  // starts strictly inside and never steps out.
-  std::vector<double>& bounds = ws.u_bounds;
-  bounds.assign(2 * static_cast<size_t>(m_), HUGE_VAL);  // lower (m) then upper (m); none: infinite
-  std::fill(bounds.begin(), bounds.begin() + m_, -HUGE_VAL);
-  *bounded = false;
-  if (model.eval_u_bounds) {
-    p.u = warm;
-    const int brc = model.eval_u_bounds(&p, bounds.data());
-    if (brc < 0) return Failure(brc, "eval_u_bounds failed with code " + std::to_string(brc) + where() + " (unrecoverable)");
-    if (brc > 0) return Failure(brc, "eval_u_bounds reported a recoverable failure (code " + std::to_string(brc) + ")" + where());
-    for (int i = 0; i < m_; ++i) {
-      const double lo = bounds[i], hi = bounds[m_ + i];
-      if (!(lo < hi))  // also NaN
-        return Failure(COSTATE_NONFINITE, "empty bounds [" + Num(lo) + ", " + Num(hi) + "] of control '" +
-                                              problem_.ControlNames()[i] + "'" + where());
-      if (!std::isfinite(lo) && !std::isfinite(hi)) continue;
-      *bounded = true;
-      // A start outside (or on) the bounds moves inside: the middle of a finite interval, else
-      // a little inside the one finite bound.
-      const double margin = std::isfinite(lo) && std::isfinite(hi) ? 1e-3 * (hi - lo) : 1e-3 * std::max(1.0, std::fabs(std::isfinite(lo) ? lo : hi));
-      if (!(warm[i] > lo && warm[i] < hi))
-        warm[i] = std::isfinite(lo) && std::isfinite(hi) ? 0.5 * (lo + hi) : (std::isfinite(lo) ? lo + margin : hi - margin);
-    }
-  }
+  // Bounded controls (abi.h eval_u_bounds; NULL: unbounded): the iteration starts strictly inside.
+  EvalStatus st = ws.controls->StartInside(&p, warm, bounded, where);
+  if (!st.ok()) return st;
   std::copy(warm, warm + m_, ws.u.begin());
   p.u = ws.u.data();
   return {};
@@ -709,84 +640,8 @@ EvalStatus Discretisation::ControlStart(int k, Workspace& ws, bool* bounded) {
 
 // The damped Newton on g(ybar, u) = 0 from ws.u (inside the bounds); the root is left in ws.u.
 EvalStatus Discretisation::ControlNewton(int k, Workspace& ws, bool bounded) {
-  const costate_model& model = problem_.Model();
-  costate_point& p = ws.point;
-  const std::vector<double>& bounds = ws.u_bounds;
   auto where = [&] { return " on interval " + std::to_string(k) + " (" + PointLabel(ws.zbar) + ")"; };
-  auto g_name = [&](int e) {
-    return std::make_pair("the control equation of '" + problem_.ControlNames()[e] + "'", std::string("eval_g"));
-  };
-  p.u = ws.u.data();
-  int rc = model.eval_g(&p, ws.g.data());
-  EvalStatus st = CheckOutput(rc, ws.g.data(), m_, "eval_g", g_name, where);
-  if (!st.ok()) return st;
-  const double tol = options_.control_tolerance;
-  for (int it = 0; it < options_.control_max_iterations; ++it) {
-    p.u = ws.u.data();
-    rc = model.eval_dg_du(&p, ws.dgdu.data());
-    st = CheckOutput(
-        rc, ws.dgdu.data(), static_cast<int>(ws.dgdu.size()), "eval_dg_du",
-        [&](int e) {
-          const BlockPattern& pat = problem_.Pattern(Block::kDgDu);
-          return std::make_pair("the control equation of '" + problem_.ControlNames()[pat.row[e]] + "'",
-                                "eval_dg_du, d/d " + problem_.ControlNames()[pat.col[e]]);
-        },
-        where);
-    if (!st.ok()) return st;
-    const BlockPattern& pat = problem_.Pattern(Block::kDgDu);
-    ws.G.setZero();
-    for (int e = 0; e < pat.nnz(); ++e) ws.G(pat.row[e], pat.col[e]) = ws.dgdu[e];
-    ws.lu.compute(ws.G);
-    if (!ws.lu.isInvertible())
-      return Failure(COSTATE_NONFINITE, "singular dg/du in the control equations" + where() + " (Newton iteration " +
-                                            std::to_string(it) + ")");
-    Eigen::Map<Eigen::VectorXd> du(ws.du.data(), m_);
-    du = -ws.lu.solve(Eigen::Map<const Eigen::VectorXd>(ws.g.data(), m_));
-    bool small = true;
-    for (int i = 0; i < m_; ++i) small = small && std::fabs(ws.du[i]) <= tol * (1.0 + std::fabs(ws.u[i]));
-    const double g_norm = MaxAbs(ws.g.data(), m_);
-    // Fraction to the boundary: a step that would reach a bound goes half way to it instead.
-    double alpha_max = 1.0;
-    if (bounded)
-      for (int i = 0; i < m_; ++i) {
-        const double target = ws.u[i] + ws.du[i];
-        if (target >= bounds[m_ + i]) alpha_max = std::min(alpha_max, 0.5 * (bounds[m_ + i] - ws.u[i]) / ws.du[i]);
-        if (target <= bounds[i]) alpha_max = std::min(alpha_max, 0.5 * (bounds[i] - ws.u[i]) / ws.du[i]);
-      }
-    double alpha = alpha_max;
-    while (true) {
-      for (int i = 0; i < m_; ++i) ws.u_trial[i] = ws.u[i] + alpha * ws.du[i];
-      p.u = ws.u_trial.data();
-      rc = model.eval_g(&p, ws.g_trial.data());
-      if (rc < 0) return CheckOutput(rc, ws.g_trial.data(), m_, "eval_g", g_name, where);
-      const bool finite = rc == 0 && FirstNonFinite(ws.g_trial.data(), m_) < 0;
-      // Natural monotonicity test on |g|; near the root round-off decides, so a step that is
-      // already below the tolerance is taken as it is.
-      if (finite && (small || MaxAbs(ws.g_trial.data(), m_) <= (1.0 - alpha / 4.0) * g_norm)) break;
-      alpha *= 0.5;
-      if (alpha < alpha_max / 1024.0) {
-        p.u = ws.u.data();
-        // |g| at the round-off level of its own terms (|dg/du| |u|): no step can reduce it, and u
-        // is as accurate as the arithmetic allows (an ill-conditioned dg/du, e.g. several barriers
-        // on sums of controls, makes du large there).
-        const double roundoff = 1e3 * std::numeric_limits<double>::epsilon() * ws.G.cwiseAbs().maxCoeff() *
-                                (1.0 + Eigen::Map<const Eigen::VectorXd>(ws.u.data(), m_).cwiseAbs().maxCoeff());
-        if (g_norm <= roundoff) return {};
-        return Failure(COSTATE_NONFINITE, "the control equations could not be solved" + where() +
-                                              ": damping fell below 1/1024 at Newton iteration " + std::to_string(it) +
-                                              " with |g| = " + Num(g_norm));
-      }
-    }
-    std::swap(ws.u, ws.u_trial);
-    std::swap(ws.g, ws.g_trial);
-    p.u = ws.u.data();
-    bool converged = true;
-    for (int i = 0; i < m_; ++i) converged = converged && std::fabs(alpha * ws.du[i]) <= tol * (1.0 + std::fabs(ws.u[i]));
-    if (converged) return {};
-  }
-  return Failure(COSTATE_NONFINITE, "the control equations did not converge" + where() + " in " +
-                                        std::to_string(options_.control_max_iterations) + " Newton iterations (|g| = " +
-                                        Num(MaxAbs(ws.g.data(), m_)) + ")");
+  return ws.controls->Solve(&ws.point, ws.u.data(), bounded, where);
 }
 
 // d2H/du2 at u into ws.hessian: the symmetric part of dg/du (symmetric already for a Hamiltonian,
@@ -844,7 +699,7 @@ double Discretisation::HamiltonianAt(Workspace& ws, const double* u) {
 // checked (*below: a sample is lower).
 EvalStatus Discretisation::MinimisingBranch(int k, Workspace& ws, bool bounded, double* curvature, bool* below) {
   const std::vector<bool>& periodic = problem_.ControlPeriodic();
-  const std::vector<double>& bounds = ws.u_bounds;
+  const std::vector<double>& bounds = ws.controls->Bounds();
   *below = false;
   if (!has_periodic_ && *curvature > 0.0) return {};
   double h_root = HamiltonianAt(ws, ws.u.data());
@@ -976,7 +831,7 @@ EvalStatus Discretisation::MomentumMidpoint(int k, const double* y0, const doubl
                       const int32_t* col, std::vector<double>& out, Eigen::MatrixXd* dense,
                       const std::string& where) -> EvalStatus {
     const int nnz = static_cast<int>(out.size());
-    EvalStatus st = CheckOutput(
+    EvalStatus st = CheckPluginOutput(
         fn(&p, out.data()), out.data(), nnz, fn_name,
         // A's rows are the dynamics equations, W's the costate equations (W_jk = d(A^T lambda)_j/dx_k).
         [&](int e) { return std::make_pair("equation '" + eq[(fn == model.eval_A ? n_ : 0) + row[e]] + "'", std::string(fn_name)); },
@@ -1010,8 +865,8 @@ EvalStatus Discretisation::MomentumMidpoint(int k, const double* y0, const doubl
   if (!st.ok()) return st;
   ws.lu_abar.compute(ws.Abar);
   if (!(ws.lu_abar.rcond() > 1e-14))
-    return Failure(COSTATE_NONFINITE, "the mass matrix A is singular" + where + " (reciprocal condition " +
-                                          Num(ws.lu_abar.rcond()) + ")");
+    return EvalFailure(COSTATE_NONFINITE, "the mass matrix A is singular" + where + " (reciprocal condition " +
+                                          ShortNumber(ws.lu_abar.rcond()) + ")");
   Eigen::Map<Eigen::VectorXd> lambda_mid(ws.ybar.data() + n_, n_);
   lambda_mid = ws.lu_abar.transpose().solve(0.5 * (ws.P0 + ws.P1));
   st = evaluate(model.eval_W, "eval_W", ws.point, pw.row, pw.col, ws.w_out, &ws.Wt, where);
@@ -1038,7 +893,7 @@ EvalStatus Discretisation::MomentumJacobian(int k, double* values, Workspace& ws
   p.v = ws.delta.data();
   const int rc = model.eval_S_xx(&p, ws.sxx_out.data());
   p.v = nullptr;
-  EvalStatus st = CheckOutput(
+  EvalStatus st = CheckPluginOutput(
       rc, ws.sxx_out.data(), psxx.nnz, "eval_S_xx",
       [&](int e) { return std::make_pair("costate row '" + problem_.EquationNames()[psxx.row[e]] + "'", std::string("eval_S_xx")); },
       where);
@@ -1078,7 +933,7 @@ EvalStatus Discretisation::MomentumJacobian(int k, double* values, Workspace& ws
   for (int q = 0; q < nnz_block_; ++q) {
     const double a = left(block_row_[q], block_col_[q]), b = right(block_row_[q], block_col_[q]);
     if (!std::isfinite(a) || !std::isfinite(b))
-      return Failure(COSTATE_NONFINITE, "non-finite value in equation '" + problem_.EquationNames()[block_row_[q]] + "'" +
+      return EvalFailure(COSTATE_NONFINITE, "non-finite value in equation '" + problem_.EquationNames()[block_row_[q]] + "'" +
                                             where() + " (Jacobian, d/d " + YName(problem_, block_col_[q]) + ")");
     values[left_global[q]] = a;
     values[right_global[q]] = b;
@@ -1087,7 +942,7 @@ EvalStatus Discretisation::MomentumJacobian(int k, double* values, Workspace& ws
 }
 
 EvalStatus Discretisation::Interrupted() const {
-  return interrupt_ && interrupt_->load() ? Failure(-1, "interrupted (a signal or the time limit)") : EvalStatus{};
+  return interrupt_ && interrupt_->load() ? EvalFailure(-1, "interrupted (a signal or the time limit)") : EvalStatus{};
 }
 
 EvalStatus Discretisation::Residual(const double* z, double* f) {
@@ -1101,18 +956,18 @@ EvalStatus Discretisation::Residual(const double* z, double* f) {
     if (!st.ok()) return st;
     auto where = [&] { return " on interval " + std::to_string(k) + " (" + PointLabel(ws.zbar) + ")"; };
     int rc = model.eval_M(&ws.point, ws.mv.data());
-    st = CheckOutput(
+    st = CheckPluginOutput(
         rc, ws.mv.data(), pm.nnz(), "eval_M",
         [&](int e) { return std::make_pair("equation '" + eq[pm.row[e]] + "'", std::string("eval_M")); }, where);
     if (!st.ok()) return st;
     double* psi = f + static_cast<size_t>(k) * ny_;
     rc = model.eval_n(&ws.point, psi);
-    st = CheckOutput(
+    st = CheckPluginOutput(
         rc, psi, ny_, "eval_n", [&](int e) { return std::make_pair("equation '" + eq[e] + "'", std::string()); }, where);
     if (!st.ok()) return st;
     // Psi_k = M(ybar) delta + n(ybar, u, zbar)   (method.md section 3)
     for (int e = 0; e < pm.nnz(); ++e) psi[pm.row[e]] += ws.mv[e] * ws.delta[pm.col[e]];
-    st = CheckOutput(
+    st = CheckPluginOutput(
         0, psi, ny_, "residual", [&](int e) { return std::make_pair("equation '" + eq[e] + "'", std::string()); },
         where);
     return st;
@@ -1121,7 +976,7 @@ EvalStatus Discretisation::Residual(const double* z, double* f) {
   const costate_boundary_point bp = BoundaryPoint(z, z + static_cast<size_t>(intervals) * ny_, z + ParamOffset());
   double* fb = f + static_cast<size_t>(intervals) * ny_;
   const int rc = model.eval_bc(&bp, fb);
-  return CheckOutput(
+  return CheckPluginOutput(
       rc, fb, ny_ + r_, "eval_bc",
       [&](int e) { return std::make_pair("boundary condition '" + problem_.BoundaryNames()[e] + "'", std::string()); },
       [] { return std::string(); });
@@ -1154,17 +1009,17 @@ EvalStatus Discretisation::Jacobian(const double* z, double* values) {
     auto where = [&] { return " on interval " + std::to_string(k) + " (" + PointLabel(ws.zbar) + ")"; };
     costate_point& p = ws.point;
     int rc = model.eval_M(&p, ws.mv.data());
-    if (!(st = CheckOutput(rc, ws.mv.data(), static_cast<int>(ws.mv.size()), "eval_M", block_namer(Block::kM, "eval_M", false), where)).ok())
+    if (!(st = CheckPluginOutput(rc, ws.mv.data(), static_cast<int>(ws.mv.size()), "eval_M", block_namer(Block::kM, "eval_M", false), where)).ok())
       return st;
     // d(M(y) v)/dy with v = delta held fixed (method.md section 3).
     p.v = ws.delta.data();
     rc = model.eval_dMv_dy(&p, ws.dmv.data());
     p.v = nullptr;
-    if (!(st = CheckOutput(rc, ws.dmv.data(), static_cast<int>(ws.dmv.size()), "eval_dMv_dy",
+    if (!(st = CheckPluginOutput(rc, ws.dmv.data(), static_cast<int>(ws.dmv.size()), "eval_dMv_dy",
                            block_namer(Block::kDMvDy, "eval_dMv_dy", false), where)).ok())
       return st;
     rc = model.eval_dn_dy(&p, ws.dndy.data());
-    if (!(st = CheckOutput(rc, ws.dndy.data(), static_cast<int>(ws.dndy.size()), "eval_dn_dy",
+    if (!(st = CheckPluginOutput(rc, ws.dndy.data(), static_cast<int>(ws.dndy.size()), "eval_dn_dy",
                            block_namer(Block::kDnDy, "eval_dn_dy", false), where)).ok())
       return st;
 
@@ -1172,11 +1027,11 @@ EvalStatus Discretisation::Jacobian(const double* z, double* values) {
     std::fill(ws.block_m.begin(), ws.block_m.end(), 0.0);
     if (m_ > 0) {
       rc = model.eval_dn_du(&p, ws.dndu.data());
-      if (!(st = CheckOutput(rc, ws.dndu.data(), static_cast<int>(ws.dndu.size()), "eval_dn_du",
+      if (!(st = CheckPluginOutput(rc, ws.dndu.data(), static_cast<int>(ws.dndu.size()), "eval_dn_du",
                              block_namer(Block::kDnDu, "eval_dn_du", true), where)).ok())
         return st;
       rc = model.eval_dg_dy(&p, ws.dgdy.data());
-      if (!(st = CheckOutput(rc, ws.dgdy.data(), static_cast<int>(ws.dgdy.size()), "eval_dg_dy",
+      if (!(st = CheckPluginOutput(rc, ws.dgdy.data(), static_cast<int>(ws.dgdy.size()), "eval_dg_dy",
                              g_namer(Block::kDgDy, "eval_dg_dy", false), where)).ok())
         return st;
       const BlockPattern& pgy = problem_.Pattern(Block::kDgDy);
@@ -1186,7 +1041,7 @@ EvalStatus Discretisation::Jacobian(const double* z, double* values) {
         ws.dudy.setZero();
       } else {
         rc = model.eval_dg_du(&p, ws.dgdu.data());
-        if (!(st = CheckOutput(rc, ws.dgdu.data(), static_cast<int>(ws.dgdu.size()), "eval_dg_du",
+        if (!(st = CheckPluginOutput(rc, ws.dgdu.data(), static_cast<int>(ws.dgdu.size()), "eval_dg_du",
                                g_namer(Block::kDgDu, "eval_dg_du", true), where)).ok())
           return st;
         // Implicit function theorem: du/dy = -(dg/du)^{-1} dg/dy.
@@ -1195,7 +1050,7 @@ EvalStatus Discretisation::Jacobian(const double* z, double* values) {
         for (int e = 0; e < pgu.nnz(); ++e) ws.G(pgu.row[e], pgu.col[e]) = ws.dgdu[e];
         ws.lu.compute(ws.G);
         if (!ws.lu.isInvertible())
-          return Failure(COSTATE_NONFINITE, "singular dg/du in the control equations" + where() +
+          return EvalFailure(COSTATE_NONFINITE, "singular dg/du in the control equations" + where() +
                                                 ": the controls are not locally unique functions of y");
         ws.dudy = -ws.lu.solve(ws.B);
       }
@@ -1222,7 +1077,7 @@ EvalStatus Discretisation::Jacobian(const double* z, double* values) {
     }
     const int bad = FirstNonFinite(ws.block_d.data(), nnz_block_);
     if (bad >= 0)
-      return Failure(COSTATE_NONFINITE, "non-finite value in equation '" + eq[block_row_[bad]] + "'" + where() +
+      return EvalFailure(COSTATE_NONFINITE, "non-finite value in equation '" + eq[block_row_[bad]] + "'" + where() +
                                             " (Jacobian, d/d " + YName(problem_, block_col_[bad]) + ")");
     return {};
   });
@@ -1243,7 +1098,7 @@ EvalStatus Discretisation::Jacobian(const double* z, double* values) {
     const BlockPattern& pat = problem_.Pattern(b.block);
     if (pat.nnz() == 0) continue;
     const int rc = b.fn(&bp, ws.out.data());
-    EvalStatus st = CheckOutput(
+    EvalStatus st = CheckPluginOutput(
         rc, ws.out.data(), pat.nnz(), b.name,
         [&](int e) {
           const std::string col = b.block == Block::kBcRho ? "rho " + problem_.ParamNames()[pat.col[e]]
@@ -1283,7 +1138,7 @@ EvalStatus Discretisation::InitialGuess(std::vector<double>* z) {
 }
 
 EvalStatus Discretisation::EstimateCostates(std::vector<double>* z) {
-  if (m_ == 0) return Failure(COSTATE_NONFINITE, "the model has no controls: there are no control equations to fit costates to");
+  if (m_ == 0) return EvalFailure(COSTATE_NONFINITE, "the model has no controls: there are no control equations to fit costates to");
   if (static_cast<int>(z->size()) != size_)
     throw std::invalid_argument("EstimateCostates: z has " + std::to_string(z->size()) + " entries, the system " + std::to_string(size_));
   const costate_model& model = problem_.Model();
@@ -1334,13 +1189,13 @@ EvalStatus Discretisation::EstimateCostates(std::vector<double>* z) {
     auto where = [&] { return " on interval " + std::to_string(k) + " (" + PointLabel(ws.zbar) + ")"; };
     if (!(st = PrepareInterval(k, z->data(), ws)).ok()) return st;
     int rc = model.eval_g(&ws.point, ws.g.data());
-    st = CheckOutput(
+    st = CheckPluginOutput(
         rc, ws.g.data(), m_, "eval_g",
         [&](int e) { return std::make_pair("the control equation of '" + problem_.ControlNames()[e] + "'", std::string("eval_g")); },
         where);
     if (!st.ok()) return st;
     rc = model.eval_dg_dy(&ws.point, ws.dgdy.data());
-    st = CheckOutput(
+    st = CheckPluginOutput(
         rc, ws.dgdy.data(), pgy.nnz(), "eval_dg_dy",
         [&](int e) { return std::make_pair("the control equation of '" + problem_.ControlNames()[pgy.row[e]] + "'", std::string("eval_dg_dy")); },
         where);
@@ -1373,10 +1228,10 @@ EvalStatus Discretisation::EstimateCostates(std::vector<double>* z) {
   a.setFromTriplets(entries.begin(), entries.end());
   a.makeCompressed();
   Eigen::SparseQR<Eigen::SparseMatrix<double>, Eigen::COLAMDOrdering<int>> qr(a);
-  if (qr.info() != Eigen::Success) return Failure(COSTATE_NONFINITE, "the least-squares costates: the QR factorisation failed");
+  if (qr.info() != Eigen::Success) return EvalFailure(COSTATE_NONFINITE, "the least-squares costates: the QR factorisation failed");
   const Eigen::VectorXd step = qr.solve(rhs);
   if (qr.info() != Eigen::Success || !step.allFinite())
-    return Failure(COSTATE_NONFINITE, "the least-squares costates are not finite");
+    return EvalFailure(COSTATE_NONFINITE, "the least-squares costates are not finite");
   for (int k = 0; k <= intervals; ++k)
     for (int j = 0; j < n_; ++j) (*z)[static_cast<size_t>(k) * ny_ + n_ + j] += step[k * n_ + j];
   return {};
@@ -1525,7 +1380,7 @@ MinimumPrincipleCheck Discretisation::CheckMinimumPrinciple(const double* z) {
     const std::string control = problem_.ControlNames()[curvature_control_[first]];
     const std::string why = sample_below_[first]
                                 ? "a lower H elsewhere on the period of angle control '" + control + "'"
-                                : "d2H/du2 not positive definite (smallest eigenvalue " + Num(curvature_[first]) +
+                                : "d2H/du2 not positive definite (smallest eigenvalue " + ShortNumber(curvature_[first]) +
                                       ", mostly control '" + control + "')";
     check.message = "the minimum principle fails on " + std::to_string(v.size()) + " of " + std::to_string(intervals) +
                     " intervals (" + ranges + "): the controls make H stationary but not minimal there; first at interval " +
@@ -1544,7 +1399,7 @@ EvalStatus Discretisation::Objective(const double* z, ObjectiveValue* out) {
     EvalStatus st = PrepareInterval(k, z, ws);
     if (!st.ok()) return st;
     const int rc = model.eval_lagrange(&ws.point, parts);
-    st = CheckOutput(
+    st = CheckPluginOutput(
         rc, parts, 2, "eval_lagrange",
         [](int e) { return std::make_pair(std::string(e == 0 ? "the integrand" : "the penalty part of the integrand"), std::string()); },
         [&] { return " on interval " + std::to_string(k) + " (" + PointLabel(ws.zbar) + ")"; });
@@ -1555,7 +1410,7 @@ EvalStatus Discretisation::Objective(const double* z, ObjectiveValue* out) {
   }
   const costate_boundary_point bp = BoundaryPoint(z, z + static_cast<size_t>(intervals) * ny_, z + ParamOffset());
   const int rc = model.eval_endpoint(&bp, parts);
-  EvalStatus st = CheckOutput(
+  EvalStatus st = CheckPluginOutput(
       rc, parts, 2, "eval_endpoint",
       [](int e) { return std::make_pair(std::string(e == 0 ? "the initial penalty q_i" : "the final penalty q_f"), std::string()); },
       [] { return std::string(); });
@@ -1579,14 +1434,14 @@ EvalStatus Discretisation::Sensitivity(const double* z, std::vector<double>* dj_
     ws.point.v = ws.delta.data();  // y' on the interval
     const int rc = model.eval_dH_dc(&ws.point, ws.out.data());
     ws.point.v = nullptr;
-    st = CheckOutput(rc, ws.out.data(), nc_, "eval_dH_dc", namer,
+    st = CheckPluginOutput(rc, ws.out.data(), nc_, "eval_dH_dc", namer,
                      [&] { return " on interval " + std::to_string(k) + " (" + PointLabel(ws.zbar) + ")"; });
     if (!st.ok()) return st;
     for (int j = 0; j < nc_; ++j) (*dj_dc)[j] += ws.h * ws.out[j];
   }
   const costate_boundary_point bp = BoundaryPoint(z, z + static_cast<size_t>(intervals) * ny_, z + ParamOffset());
   const int rc = model.eval_dq_dc(&bp, ws.out.data());
-  EvalStatus st = CheckOutput(rc, ws.out.data(), nc_, "eval_dq_dc", namer, [] { return std::string(" at the boundary"); });
+  EvalStatus st = CheckPluginOutput(rc, ws.out.data(), nc_, "eval_dq_dc", namer, [] { return std::string(" at the boundary"); });
   if (!st.ok()) return st;
   for (int j = 0; j < nc_; ++j) (*dj_dc)[j] += ws.out[j];
   // The domain's end moves the mesh, which dH/dc does not see: no value rather than a wrong one.
@@ -1612,7 +1467,7 @@ MassMatrixCheck Discretisation::CheckMassMatrix(const double* z) {
     p.d = d_node_.data() + static_cast<size_t>(k) * nd_;
     p.dd = dd_node_.data() + static_cast<size_t>(k) * nd_;
     const int rc = model.eval_A(&p, ws.out.data());
-    EvalStatus st = CheckOutput(
+    EvalStatus st = CheckPluginOutput(
         rc, ws.out.data(), pa.nnz(), "eval_A",
         [&](int e) { return std::make_pair("the mass matrix A, row '" + eq[n_ + pa.row[e]] + "'", std::string()); },
         [&] { return where; });

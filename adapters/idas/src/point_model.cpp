@@ -1,5 +1,7 @@
 #include "point_model.hpp"
 
+#include "costate/plugin_output.hpp"
+
 #include <Eigen/SparseLU>
 #include <algorithm>
 #include <cmath>
@@ -13,40 +15,11 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-std::string Num(double v) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.6g", v);
-  return buffer;
-}
-
-int FirstNonFinite(const double* v, int n) {
-  for (int i = 0; i < n; ++i)
-    if (!std::isfinite(v[i])) return i;
-  return -1;
-}
-
-double MaxAbs(const double* v, int n) {
-  double a = 0.0;
-  for (int i = 0; i < n; ++i) a = std::max(a, std::fabs(v[i]));
-  return a;
-}
-
-EvalStatus Failure(int code, std::string message) {
-  EvalStatus st;
-  st.code = code;
-  st.message = std::move(message);
-  return st;
-}
-
-// Plugin convention: 0 ok, >0 recoverable, <0 unrecoverable; a non-finite output is recoverable.
-// `name(entry)` is only called on failure.
+// CheckPluginOutput with the entry named by name(entry) and the evaluator as its detail.
 template <class Name>
 EvalStatus Check(int rc, const double* out, int count, const char* fn, const Name& name, const std::string& where) {
-  const int bad = FirstNonFinite(out, count);
-  if (rc == 0 && bad < 0) return {};
-  if (rc < 0) return Failure(rc, std::string(fn) + " failed with code " + std::to_string(rc) + where + " (unrecoverable)");
-  if (bad >= 0) return Failure(rc > 0 ? rc : COSTATE_NONFINITE, "non-finite value in " + name(bad) + where + " (" + fn + ")");
-  return Failure(rc, std::string(fn) + " reported a recoverable failure (code " + std::to_string(rc) + ")" + where);
+  return CheckPluginOutput(
+      rc, out, count, fn, [&](int e) { return std::make_pair(name(e), std::string(fn)); }, [&] { return where; });
 }
 
 std::string YName(const Problem& p, int j) {
@@ -57,7 +30,8 @@ std::string YName(const Problem& p, int j) {
 
 PointModel::PointModel(const Problem& problem, std::vector<double> constants, const std::map<std::string, DataTable>* data,
                        ControlSolveOptions options)
-    : problem_(problem), constants_(std::move(constants)), data_(data), options_(options) {
+    : problem_(problem), constants_(std::move(constants)), data_(data), options_(options),
+      controls_(problem_, ControlSolverOptions{options.max_iterations, options.tolerance, /*row_scaling=*/true}) {
   n_ = problem_.NumStates();
   ny_ = 2 * n_;
   m_ = problem_.NumControls();
@@ -69,11 +43,6 @@ PointModel::PointModel(const Problem& problem, std::vector<double> constants, co
   warm_.assign(m_, kNaN);
   hint_.assign(m_, kNaN);
   guess_.assign(ny_ + m_, 0.0);
-  trial_.assign(m_, 0.0);
-  g_.assign(m_, 0.0);
-  g_trial_.assign(m_, 0.0);
-  du_.assign(m_, 0.0);
-  bounds_.assign(2 * static_cast<size_t>(m_), 0.0);
   mv_.resize(problem_.Pattern(Block::kM).nnz());
   dmv_.resize(problem_.Pattern(Block::kDMvDy).nnz());
   dndy_.resize(problem_.Pattern(Block::kDnDy).nnz());
@@ -88,7 +57,7 @@ PointModel::PointModel(const Problem& problem, std::vector<double> constants, co
 }
 
 std::string PointModel::PointLabel(double z) const {
-  return (problem_.FreeFinal() ? "normalised " : "") + problem_.Independent() + " = " + Num(z);
+  return (problem_.FreeFinal() ? "normalised " : "") + problem_.Independent() + " = " + ShortNumber(z);
 }
 
 void PointModel::BuildPattern() {
@@ -218,7 +187,7 @@ EvalStatus PointModel::SolveControls(double z) {
       std::copy(guess_.begin() + ny_, guess_.end(), start.begin());
     }
     if (FirstNonFinite(start.data(), m_) >= 0) continue;
-    EvalStatus st = NewtonControls(z, where, &start);
+    EvalStatus st = NewtonControls(where, &start);
     if (st.ok()) {
       u_ = start;
       warm_ = start;
@@ -229,7 +198,7 @@ EvalStatus PointModel::SolveControls(double z) {
     if (first.ok()) first = st;
   }
   point_.u = u_.data();
-  return first.ok() ? Failure(COSTATE_NONFINITE, "no start for the control equations" + where) : first;
+  return first.ok() ? EvalFailure(COSTATE_NONFINITE, "no start for the control equations" + where) : first;
 }
 
 bool PointModel::FactoriseDgDu() {
@@ -242,82 +211,14 @@ bool PointModel::FactoriseDgDu() {
   return lu_.isInvertible();
 }
 
-// The bounded damped Newton of the Discretisation (plugin/src/discretisation.cpp SolveControls).
-EvalStatus PointModel::NewtonControls(double z, const std::string& where, std::vector<double>* u_io) {
-  (void)z;
-  const costate_model& model = problem_.Model();
-  std::vector<double>& u = *u_io;
-  auto g_name = [&](int e) { return "the control equation of '" + problem_.ControlNames()[e] + "'"; };
+// The bounded damped Newton of the collocation (plugin/control_solver.hpp), with the rows of dg/du
+// equilibrated (FactoriseDgDu says why).
+EvalStatus PointModel::NewtonControls(const std::string& where, std::vector<double>* u) {
+  auto at = [&] { return where; };
   bool bounded = false;
-  if (model.eval_u_bounds) {
-    point_.u = u.data();
-    const int brc = model.eval_u_bounds(&point_, bounds_.data());
-    if (brc != 0) return Failure(brc, "eval_u_bounds failed with code " + std::to_string(brc) + where);
-    for (int i = 0; i < m_; ++i) {
-      const double lo = bounds_[i], hi = bounds_[m_ + i];
-      if (!(lo < hi))
-        return Failure(COSTATE_NONFINITE, "empty bounds [" + Num(lo) + ", " + Num(hi) + "] of control '" +
-                                              problem_.ControlNames()[i] + "'" + where);
-      if (!std::isfinite(lo) && !std::isfinite(hi)) continue;
-      bounded = true;
-      const double margin = std::isfinite(lo) && std::isfinite(hi) ? 1e-3 * (hi - lo)
-                                                                    : 1e-3 * std::max(1.0, std::fabs(std::isfinite(lo) ? lo : hi));
-      if (!(u[i] > lo && u[i] < hi))
-        u[i] = std::isfinite(lo) && std::isfinite(hi) ? 0.5 * (lo + hi) : (std::isfinite(lo) ? lo + margin : hi - margin);
-    }
-  }
-  point_.u = u.data();
-  int rc = model.eval_g(&point_, g_.data());
-  EvalStatus st = Check(rc, g_.data(), m_, "eval_g", g_name, where);
-  if (!st.ok()) return st;
-  const BlockPattern& pat = problem_.Pattern(Block::kDgDu);
-  const double tol = options_.tolerance;
-  for (int it = 0; it < options_.max_iterations; ++it) {
-    point_.u = u.data();
-    rc = model.eval_dg_du(&point_, dgdu_.data());
-    st = Check(rc, dgdu_.data(), static_cast<int>(dgdu_.size()), "eval_dg_du", [&](int e) { return g_name(pat.row[e]); }, where);
-    if (!st.ok()) return st;
-    G_.setZero();
-    for (int e = 0; e < pat.nnz(); ++e) G_(pat.row[e], pat.col[e]) = dgdu_[e];
-    if (!FactoriseDgDu())
-      return Failure(COSTATE_NONFINITE, "singular dg/du in the control equations" + where + " (Newton iteration " +
-                                            std::to_string(it) + ")");
-    Eigen::Map<Eigen::VectorXd> du(du_.data(), m_);
-    du = -lu_.solve(row_scale_.asDiagonal() * Eigen::Map<const Eigen::VectorXd>(g_.data(), m_));
-    bool small = true;
-    for (int i = 0; i < m_; ++i) small = small && std::fabs(du_[i]) <= tol * (1.0 + std::fabs(u[i]));
-    const double g_norm = MaxAbs(g_.data(), m_);
-    double alpha_max = 1.0;
-    if (bounded)
-      for (int i = 0; i < m_; ++i) {
-        const double target = u[i] + du_[i];
-        if (target >= bounds_[m_ + i]) alpha_max = std::min(alpha_max, 0.5 * (bounds_[m_ + i] - u[i]) / du_[i]);
-        if (target <= bounds_[i]) alpha_max = std::min(alpha_max, 0.5 * (bounds_[i] - u[i]) / du_[i]);
-      }
-    double alpha = alpha_max;
-    while (true) {
-      for (int i = 0; i < m_; ++i) trial_[i] = u[i] + alpha * du_[i];
-      point_.u = trial_.data();
-      rc = model.eval_g(&point_, g_trial_.data());
-      if (rc < 0) return Check(rc, g_trial_.data(), m_, "eval_g", g_name, where);
-      const bool finite = rc == 0 && FirstNonFinite(g_trial_.data(), m_) < 0;
-      if (finite && (small || MaxAbs(g_trial_.data(), m_) <= (1.0 - alpha / 4.0) * g_norm)) break;
-      alpha *= 0.5;
-      if (alpha < alpha_max / 1024.0)
-        return Failure(COSTATE_NONFINITE, "the control equations could not be solved" + where +
-                                              ": damping fell below 1/1024 at Newton iteration " + std::to_string(it) +
-                                              " with |g| = " + Num(g_norm));
-    }
-    std::swap(u, trial_);
-    std::swap(g_, g_trial_);
-    point_.u = u.data();
-    bool converged = true;
-    for (int i = 0; i < m_; ++i) converged = converged && std::fabs(alpha * du_[i]) <= tol * (1.0 + std::fabs(u[i]));
-    if (converged) return {};
-  }
-  return Failure(COSTATE_NONFINITE, "the control equations did not converge" + where + " in " +
-                                        std::to_string(options_.max_iterations) + " Newton iterations (|g| = " +
-                                        Num(MaxAbs(g_.data(), m_)) + ")");
+  EvalStatus st = controls_.StartInside(&point_, u->data(), &bounded, at);
+  if (st.ok()) st = controls_.Solve(&point_, u->data(), bounded, at);
+  return st;
 }
 
 EvalStatus PointModel::Residual(double z, const double* y, const double* yp, double* r) {
@@ -326,9 +227,9 @@ EvalStatus PointModel::Residual(double z, const double* y, const double* yp, dou
   const std::string where = " at " + PointLabel(z);
   auto eq_name = [&](int e) { return "equation '" + eq[e] + "'"; };
   const int bad_y = FirstNonFinite(y, ny_), bad_yp = FirstNonFinite(yp, ny_);
-  if (bad_y >= 0) return Failure(kNonFiniteInput, "the integrator passed a non-finite " + YName(problem_, bad_y) + where);
+  if (bad_y >= 0) return EvalFailure(kNonFiniteInput, "the integrator passed a non-finite " + YName(problem_, bad_y) + where);
   if (bad_yp >= 0)
-    return Failure(kNonFiniteInput, "the integrator passed a non-finite derivative of " + YName(problem_, bad_yp) + where);
+    return EvalFailure(kNonFiniteInput, "the integrator passed a non-finite derivative of " + YName(problem_, bad_yp) + where);
   Prepare(z, y);
   EvalStatus st = SolveControls(z);
   if (!st.ok()) return st;
@@ -384,7 +285,7 @@ EvalStatus PointModel::Jacobian(double z, const double* y, const double* yp, dou
     B_.setZero();
     for (int e = 0; e < pgy.nnz(); ++e) B_(pgy.row[e], pgy.col[e]) = dgdy_[e];
     if (!FactoriseDgDu())
-      return Failure(COSTATE_NONFINITE, "singular dg/du in the control equations" + where +
+      return EvalFailure(COSTATE_NONFINITE, "singular dg/du in the control equations" + where +
                                             ": the controls are not locally unique functions of y");
     dudy_ = -lu_.solve(row_scale_.asDiagonal() * B_);
     const double* dudy = dudy_.data();
@@ -397,7 +298,7 @@ EvalStatus PointModel::Jacobian(double z, const double* y, const double* yp, dou
   if (bad >= 0) {
     int col = 0;
     while (pattern_.col_ptr[col + 1] <= bad) ++col;
-    return Failure(COSTATE_NONFINITE, "non-finite value in equation '" + eq[pattern_.row_index[bad]] + "'" + where +
+    return EvalFailure(COSTATE_NONFINITE, "non-finite value in equation '" + eq[pattern_.row_index[bad]] + "'" + where +
                                           " (Jacobian, d/d " + YName(problem_, col) + ")");
   }
   return {};
@@ -417,13 +318,13 @@ EvalStatus PointModel::ConsistentDerivative(double z, const double* y, double* y
   Eigen::SparseLU<Eigen::SparseMatrix<double>> lu;
   lu.compute(M);
   if (lu.info() != Eigen::Success)
-    return Failure(COSTATE_NONFINITE, "the matrix M(y) = [[T, -A^T], [A, 0]] is singular at " + PointLabel(z) +
+    return EvalFailure(COSTATE_NONFINITE, "the matrix M(y) = [[T, -A^T], [A, 0]] is singular at " + PointLabel(z) +
                                           " (" + lu.lastErrorMessage() + "): no consistent y'");
   Eigen::Map<Eigen::VectorXd> out(yp, ny_);
   out = lu.solve(-Eigen::Map<const Eigen::VectorXd>(r.data(), ny_));
   const int bad = FirstNonFinite(yp, ny_);
   if (lu.info() != Eigen::Success || bad >= 0)
-    return Failure(COSTATE_NONFINITE, "non-finite consistent derivative of " + YName(problem_, std::max(bad, 0)) + " at " +
+    return EvalFailure(COSTATE_NONFINITE, "non-finite consistent derivative of " + YName(problem_, std::max(bad, 0)) + " at " +
                                           PointLabel(z));
   return {};
 }

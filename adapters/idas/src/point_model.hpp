@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "costate/control_solver.hpp"
 #include "costate/data_table.hpp"
 #include "costate/nonlinear_system.hpp"
 #include "costate/problem.hpp"
@@ -67,7 +68,7 @@ class PointModel {
   void BuildPattern();
   void Prepare(double z, const double* y);  // data at z and the point struct
   EvalStatus SolveControls(double z);
-  EvalStatus NewtonControls(double z, const std::string& where, std::vector<double>* u);
+  EvalStatus NewtonControls(const std::string& where, std::vector<double>* u);
   // Factorises G_ with its rows scaled to unit maximum (row_scale_): the control equations of
   // different controls can differ by orders of magnitude (a steering rate beside a force rate), and
   // FullPivLU's rank threshold, relative to the largest pivot, would call such a system singular.
@@ -82,7 +83,8 @@ class PointModel {
   int n_ = 0, ny_ = 0, m_ = 0, nd_ = 0;
 
   std::vector<double> d_, dd_;
-  std::vector<double> u_, warm_, hint_, guess_, trial_, g_, g_trial_, du_, bounds_, frozen_;
+  ControlSolver controls_;
+  std::vector<double> u_, warm_, hint_, guess_, frozen_;
   bool frozen_given_ = false;
   std::vector<double> mv_, dmv_, dndy_, dndu_, dgdy_, dgdu_, out_;
   Eigen::MatrixXd G_, B_;

@@ -11,6 +11,7 @@
 
 #include "costate/did_you_mean.hpp"
 #include "costate/errors.hpp"
+#include "costate/plugin_output.hpp"
 
 namespace costate {
 namespace {
@@ -18,31 +19,12 @@ namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-std::string Num(double v) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.6g", v);
-  return buffer;
-}
-
-EvalStatus Failure(int code, std::string message) {
-  EvalStatus st;
-  st.code = code;
-  st.message = std::move(message);
-  return st;
-}
-
-// The plugin convention (0 ok, >0 recoverable, <0 unrecoverable), plus a non-finite output as
-// recoverable. `where` is only formatted on failure.
+// CheckPluginOutput with the entry named by its index in the evaluator's output.
 template <class Where>
 EvalStatus Check(int rc, const double* out, int count, const char* fn, const Where& where) {
-  int bad = -1;
-  for (int i = 0; i < count && bad < 0; ++i)
-    if (!std::isfinite(out[i])) bad = i;
-  if (rc == 0 && bad < 0) return {};
-  if (rc < 0) return Failure(rc, std::string(fn) + " failed with code " + std::to_string(rc) + where() + " (unrecoverable)");
-  if (bad >= 0) return Failure(rc > 0 ? rc : COSTATE_NONFINITE, std::string("non-finite value in ") + fn + " (entry " +
-                                                                    std::to_string(bad) + ")" + where());
-  return Failure(rc, std::string(fn) + " reported a recoverable failure (code " + std::to_string(rc) + ")" + where());
+  return CheckPluginOutput(
+      rc, out, count, fn, [&](int e) { return std::make_pair(std::string(fn) + " (entry " + std::to_string(e) + ")", std::string()); },
+      where);
 }
 
 // A dense mask turned into a list of (row, col) pairs in column-major order.
@@ -123,8 +105,8 @@ DirectTranscription::DirectTranscription(Problem problem, Mesh mesh, DataTables 
   const double begin = problem_.MeshBegin(), end = problem_.MeshEnd(constants_);
   const double tol = 1e-12 * std::max({std::fabs(begin), std::fabs(end), end - begin});
   if (std::fabs(mesh_.Begin() - begin) > tol || std::fabs(mesh_.End() - end) > tol)
-    throw InputError("the mesh spans [" + Num(mesh_.Begin()) + ", " + Num(mesh_.End()) + "] but model '" +
-                     problem_.Name() + "' is posed on [" + Num(begin) + ", " + Num(end) + "]");
+    throw InputError("the mesh spans [" + ShortNumber(mesh_.Begin()) + ", " + ShortNumber(mesh_.End()) + "] but model '" +
+                     problem_.Name() + "' is posed on [" + ShortNumber(begin) + ", " + ShortNumber(end) + "]");
   for (const auto& entry : data_)
     if (problem_.FindData(entry.first) < 0)
       throw InputError("a table is given for unknown data function '" + entry.first + "' of model '" + problem_.Name() +
@@ -186,7 +168,7 @@ DirectTranscription::DirectTranscription(Problem problem, Mesh mesh, DataTables 
 }
 
 std::string DirectTranscription::PointLabel(double z) const {
-  return (problem_.FreeFinal() ? "normalised " : "") + problem_.Independent() + " = " + Num(z);
+  return (problem_.FreeFinal() ? "normalised " : "") + problem_.Independent() + " = " + ShortNumber(z);
 }
 
 std::string DirectTranscription::VariableName(int i) const {
@@ -586,11 +568,11 @@ EvalStatus DirectTranscription::Bounds(double* lower, double* upper) const {
     p.d = d_mid_.data() + static_cast<size_t>(k) * nd_;
     p.dd = dd_mid_.data() + static_cast<size_t>(k) * nd_;
     const int rc = model.eval_u_bounds(&p, b.data());
-    if (rc != 0) return Failure(rc, "eval_u_bounds failed with code " + std::to_string(rc) + " on interval " + std::to_string(k));
+    if (rc != 0) return EvalFailure(rc, "eval_u_bounds failed with code " + std::to_string(rc) + " on interval " + std::to_string(k));
     for (int j = 0; j < m_; ++j) {
       double lo = b[j], hi = b[m_ + j];
       if (std::isnan(lo) || std::isnan(hi))
-        return Failure(COSTATE_NONFINITE, "non-finite bound of control '" + problem_.ControlNames()[j] + "' on interval " + std::to_string(k));
+        return EvalFailure(COSTATE_NONFINITE, "non-finite bound of control '" + problem_.ControlNames()[j] + "' on interval " + std::to_string(k));
       if (bounds_mode_ == DirectControlBounds::kPenalised) {
         if (!barrier[j]) continue;
         if (std::isfinite(lo) && std::isfinite(hi)) {
@@ -624,7 +606,7 @@ EvalStatus DirectTranscription::ObjectiveParts(const double* w, ObjectiveValue* 
   out->initial = parts[0];
   out->final_value = parts[1];
   out->total = out->initial + out->final_value + out->integral;
-  if (!std::isfinite(out->total)) return Failure(COSTATE_NONFINITE, "the objective is not finite");
+  if (!std::isfinite(out->total)) return EvalFailure(COSTATE_NONFINITE, "the objective is not finite");
   return {};
 }
 
@@ -1018,7 +1000,7 @@ EvalStatus DirectTranscription::EndCostates(const double* w, const double* mu, d
     st = MassMatrixAtNode(w, ends[end], &a);
     if (!st.ok()) return st;
     if (!SolveTransposed(n_, a, end == 0 ? lambda0 : lambdaN))
-      return Failure(COSTATE_NONFINITE, "the mass matrix A is singular at " + PointLabel(mesh_.Node(ends[end])));
+      return EvalFailure(COSTATE_NONFINITE, "the mass matrix A is singular at " + PointLabel(mesh_.Node(ends[end])));
   }
   return {};
 }
@@ -1114,7 +1096,7 @@ EvalStatus DirectTranscription::NodeCostates(const double* w, const double* mu, 
   for (int k = 0; k <= N && varying_a; ++k) {
     if (!(st = MassMatrixAtNode(w, k, &a)).ok()) return st;
     if (!SolveTransposed(n_, a, lambda->data() + static_cast<size_t>(k) * n_))
-      return Failure(COSTATE_NONFINITE, "the mass matrix A is singular at " + PointLabel(mesh_.Node(k)));
+      return EvalFailure(COSTATE_NONFINITE, "the mass matrix A is singular at " + PointLabel(mesh_.Node(k)));
   }
   return {};
 }
