@@ -8,9 +8,12 @@
 #include <utility>
 
 #include <filesystem>
+#include <iostream>
+#include <memory>
 
 #include "costate/errors.hpp"
-#include "costate/run/run.hpp"
+#include "costate/run/output.hpp"
+#include "costate/symbolic/generator.hpp"
 
 namespace costate::cli {
 
@@ -43,6 +46,37 @@ inline DataSource ParseDataSource(const std::string& text) {
   const auto split = SplitNameValue(text);
   if (!split) throw InputError("--data expects NAME=FILE or a folder, got '" + text + "'");
   return {split->first, split->second};
+}
+
+// --model, --data, --interpolation and --cache of the commands that load a solved folder (verify
+// --shooting, --direct): true when `arg` is one of them (its value read by `value()`).
+template <class Value>
+bool ParseLoadOption(const std::string& arg, const Value& value, LoadOptions* load) {
+  if (arg == "--model") {
+    load->model_file = value();
+  } else if (arg == "--data") {
+    load->data.push_back(ParseDataSource(value()));
+  } else if (arg == "--interpolation") {
+    load->interpolation = value();
+  } else if (arg == "--cache") {
+    load->build.cache_dir = value();
+  } else {
+    return false;
+  }
+  return true;
+}
+
+// LoadOutput, with a failure printed ("costate verify: ...", or the model file's own error) and
+// nullptr returned.
+inline std::unique_ptr<SolvedOutput> LoadOrReport(const std::string& folder, const LoadOptions& load) {
+  try {
+    return std::make_unique<SolvedOutput>(LoadOutput(folder, load));
+  } catch (const symbolic::ModelError& e) {
+    std::cerr << e.what() << "\n";
+  } catch (const std::exception& e) {
+    std::cerr << "costate verify: " << e.what() << "\n";
+  }
+  return nullptr;
 }
 
 }  // namespace costate::cli

@@ -26,7 +26,6 @@ namespace {
 
 struct DirectArgs {
   std::string outdir;
-  std::string model;
   std::string start = "solution";  // or "guess"
   double tol = 1e-10;
   int max_iterations = 3000;
@@ -34,9 +33,7 @@ struct DirectArgs {
   std::string linear_solver = "mumps";
   double threshold = 1e-6;           // relative objective gap
   double costate_threshold = 1e-3;   // largest costate difference relative to the costate's size
-  std::vector<DataSource> data;
-  std::string interpolation = "linear";
-  std::string cache;
+  LoadOptions load;  // --model, --data, --interpolation, --cache
   bool quiet = false;
 };
 
@@ -75,14 +72,7 @@ DirectArgs ParseArgs(const std::vector<std::string>& args) {
     } else if (arg == "--costate-threshold") {
       a.costate_threshold = ParseNumber(value(), "--costate-threshold");
       if (!(a.costate_threshold > 0)) throw InputError("--costate-threshold must be positive");
-    } else if (arg == "--model") {
-      a.model = value();
-    } else if (arg == "--data") {
-      a.data.push_back(ParseDataSource(value()));
-    } else if (arg == "--interpolation") {
-      a.interpolation = value();
-    } else if (arg == "--cache") {
-      a.cache = value();
+    } else if (ParseLoadOption(arg, value, &a.load)) {
     } else if (arg == "--quiet") {
       a.quiet = true;
     } else if (!arg.empty() && arg[0] == '-') {
@@ -122,21 +112,8 @@ int VerifyDirect(const std::vector<std::string>& raw_args) {
     std::cerr << "costate verify --direct: " << why << "\n";
     return kExitBadInput;
   }
-  std::unique_ptr<SolvedOutput> solved;
-  try {
-    LoadOptions load;
-    load.model_file = args.model;
-    load.build.cache_dir = args.cache;
-    load.data = args.data;
-    load.interpolation = args.interpolation;
-    solved = std::make_unique<SolvedOutput>(LoadOutput(args.outdir, load));
-  } catch (const symbolic::ModelError& e) {
-    std::cerr << e.what() << "\n";
-    return kExitBadInput;
-  } catch (const std::exception& e) {
-    std::cerr << "costate verify: " << e.what() << "\n";
-    return kExitBadInput;
-  }
+  const std::unique_ptr<SolvedOutput> solved = LoadOrReport(args.outdir, args.load);
+  if (!solved) return kExitBadInput;
   const Problem& problem = solved->model.GetProblem();
   if (!args.quiet)
     std::cout << "direct verification of " << solved->solution_path << " (model " << problem.Name() << ", "

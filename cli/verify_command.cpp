@@ -38,16 +38,13 @@ namespace {
 
 struct VerifyArgs {
   std::string shooting;  // OUTDIR
-  std::string model;     // overrides summary.json's model file
   int window = 4;
   double rtol = 1e-10;
   double atol = 1e-12;
   double threshold = 1e-4;
   long max_steps = 50000;
   bool frozen_controls = false;
-  std::vector<DataSource> data;
-  std::string interpolation = "linear";
-  std::string cache;
+  LoadOptions load;  // --model, --data, --interpolation, --cache
   bool quiet = false;
 };
 
@@ -82,14 +79,7 @@ VerifyArgs ParseVerifyArgs(const std::vector<std::string>& args) {
       a.max_steps = static_cast<long>(k);
     } else if (arg == "--frozen-controls") {
       a.frozen_controls = true;
-    } else if (arg == "--model") {
-      a.model = value();
-    } else if (arg == "--data") {
-      a.data.push_back(ParseDataSource(value()));
-    } else if (arg == "--interpolation") {
-      a.interpolation = value();
-    } else if (arg == "--cache") {
-      a.cache = value();
+    } else if (ParseLoadOption(arg, value, &a.load)) {
     } else if (arg == "--quiet") {
       a.quiet = true;
     } else if (!arg.empty() && arg[0] == '-') {
@@ -123,15 +113,10 @@ int Verify(const std::vector<std::string>& raw_args) {
   return kExitBadInput;
 #else
   const fs::path outdir(args.shooting);
-  std::unique_ptr<SolvedOutput> solved;
+  const std::unique_ptr<SolvedOutput> solved = LoadOrReport(args.shooting, args.load);
+  if (!solved) return kExitBadInput;
   std::unique_ptr<ShootingVerification> check;
   try {
-    LoadOptions load;
-    load.model_file = args.model;
-    load.build.cache_dir = args.cache;
-    load.data = args.data;
-    load.interpolation = args.interpolation;
-    solved = std::make_unique<SolvedOutput>(LoadOutput(args.shooting, load));
     ShootingOptions options;
     options.window = args.window;
     options.rtol = args.rtol;
@@ -140,9 +125,6 @@ int Verify(const std::vector<std::string>& raw_args) {
     options.max_steps = args.max_steps;
     options.frozen_controls = args.frozen_controls;
     check = std::make_unique<ShootingVerification>(solved->model.GetProblem(), solved->constants, solved->tables, options);
-  } catch (const symbolic::ModelError& e) {
-    std::cerr << e.what() << "\n";
-    return kExitBadInput;
   } catch (const std::exception& e) {
     std::cerr << "costate verify: " << e.what() << "\n";
     return kExitBadInput;

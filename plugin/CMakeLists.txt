@@ -13,6 +13,7 @@ add_library(costate_plugin
   src/did_you_mean.cpp
   src/discretisation.cpp
   src/loader.cpp
+  src/local_pattern.cpp
   src/mesh.cpp
   src/output_file.cpp
   src/problem.cpp

@@ -17,6 +17,7 @@
 
 #include "costate/control_solver.hpp"
 #include "costate/did_you_mean.hpp"
+#include "costate/local_pattern.hpp"
 #include "costate/plugin_output.hpp"
 #include "costate/errors.hpp"
 
@@ -238,44 +239,17 @@ void Discretisation::BuildPattern() {
   const BlockPattern& pdmv = problem_.Pattern(Block::kDMvDy);
   const BlockPattern& pdndy = problem_.Pattern(Block::kDnDy);
   const BlockPattern& pdndu = problem_.Pattern(Block::kDnDu);
-  const BlockPattern& pdgdy = problem_.Pattern(Block::kDgDy);
-  const BlockPattern& pdgdu = problem_.Pattern(Block::kDgDu);
 
   // The local block pattern P: the union of M and D = d(Mv)/dy + dn/dy + dn/du du/dy, both blocks
   // of an interval share it (method.md section 3). Marked densely at setup only.
+  const std::vector<std::vector<int>> dudy_cols = ControlDependence(problem_);
   std::vector<int> mark(static_cast<size_t>(ny_) * ny_, -1);
-  auto add = [&](int r, int c) { mark[static_cast<size_t>(c) * ny_ + r] = 1; };
-  for (int e = 0; e < pm.nnz(); ++e) add(pm.row[e], pm.col[e]);
-  for (int e = 0; e < pdmv.nnz(); ++e) add(pdmv.row[e], pdmv.col[e]);
-  for (int e = 0; e < pdndy.nnz(); ++e) add(pdndy.row[e], pdndy.col[e]);
-
-  // Structure of du/dy = -(dg/du)^{-1} dg/dy. After permutations dg/du is block diagonal over the
-  // connected components of its bipartite row/column graph, and so is its inverse (with the roles
-  // of rows and columns exchanged): (dg/du)^{-1}_{l,i} can be non-zero only when control l and
-  // control equation i are in one component. A superset, exact for the usual diagonal dg/du.
-  std::vector<std::vector<int>> dudy_cols(m_);
-  if (m_ > 0) {
-    std::vector<int> parent(2 * m_);
-    std::iota(parent.begin(), parent.end(), 0);
-    auto find = [&](int a) {
-      while (parent[a] != a) a = parent[a] = parent[parent[a]];
-      return a;
-    };
-    for (int e = 0; e < pdgdu.nnz(); ++e) parent[find(pdgdu.row[e])] = find(m_ + pdgdu.col[e]);
-    std::vector<std::vector<int>> dgdy_row_cols(m_);
-    for (int e = 0; e < pdgdy.nnz(); ++e) dgdy_row_cols[pdgdy.row[e]].push_back(pdgdy.col[e]);
-    for (int l = 0; l < m_; ++l) {
-      std::vector<char> used(ny_, 0);
-      for (int i = 0; i < m_; ++i) {
-        if (find(i) != find(m_ + l)) continue;
-        for (int j : dgdy_row_cols[i]) used[j] = 1;
-      }
-      for (int j = 0; j < ny_; ++j)
-        if (used[j]) dudy_cols[l].push_back(j);
-    }
-    for (int e = 0; e < pdndu.nnz(); ++e)
-      for (int j : dudy_cols[pdndu.col[e]]) add(pdndu.row[e], j);
+  {
+    const std::vector<char> mask = PointJacobianMask(problem_, dudy_cols);
+    for (size_t i = 0; i < mask.size(); ++i)
+      if (mask[i]) mark[i] = 1;
   }
+  auto add = [&](int r, int c) { mark[static_cast<size_t>(c) * ny_ + r] = 1; };
 
   if (momentum_form_) {
     // The momentum form couples more (MomentumJacobian): mark a superset of its structure.
@@ -1536,15 +1510,7 @@ MassMatrixCheck Discretisation::CheckMassMatrix(const double* z) {
 }
 
 EvalStatus Discretisation::MakeSolution(const double* z, Solution* out) {
-  Solution s;
-  s.model_name = problem_.Name();
-  s.independent = problem_.Independent();
-  s.free_final = problem_.FreeFinal();
-  s.z_initial = problem_.ZInitial();
-  s.state_names = problem_.StateNames();
-  s.control_names = problem_.ControlNames();
-  s.param_names = problem_.ParamNames();
-  s.nodes = mesh_.Nodes();
+  Solution s = Solution::Empty(problem_, mesh_.Nodes());
   s.y.assign(z, z + ParamOffset());
   s.rho.assign(z + ParamOffset(), z + size_);
   EvalStatus st = Controls(z, &s.u_midpoints);

@@ -129,13 +129,7 @@ void Solution::WriteCsv(const std::string& path, const std::string& midpoint_pat
   WriteFileAtomically(path, out.str());
 }
 
-Solution Solution::ReadCsv(const std::string& path, const Problem& problem, std::vector<std::string>* notes) {
-  auto note = [&](const std::string& s) {
-    if (notes) notes->push_back(s);
-  };
-  const detail::CsvFile file = detail::ReadCsvFile(path);
-  if (file.header.empty()) throw InputError(path + ": no header line (columns are matched by name)");
-  if (file.rows.size() < 2) throw InputError(path + ": at least two rows (nodes) are needed");
+Solution Solution::Empty(const Problem& problem, std::vector<double> nodes) {
   Solution s;
   s.model_name = problem.Name();
   s.independent = problem.Independent();
@@ -144,6 +138,18 @@ Solution Solution::ReadCsv(const std::string& path, const Problem& problem, std:
   s.state_names = problem.StateNames();
   s.control_names = problem.ControlNames();
   s.param_names = problem.ParamNames();
+  s.nodes = std::move(nodes);
+  return s;
+}
+
+Solution Solution::ReadCsv(const std::string& path, const Problem& problem, std::vector<std::string>* notes) {
+  auto note = [&](const std::string& s) {
+    if (notes) notes->push_back(s);
+  };
+  const detail::CsvFile file = detail::ReadCsvFile(path);
+  if (file.header.empty()) throw InputError(path + ": no header line (columns are matched by name)");
+  if (file.rows.size() < 2) throw InputError(path + ": at least two rows (nodes) are needed");
+  Solution s = Empty(problem);
   const int n = problem.NumStates(), m = problem.NumControls(), rows = static_cast<int>(file.rows.size());
   std::vector<char> used(file.header.size(), 0);
   auto column = [&](const std::string& name) {

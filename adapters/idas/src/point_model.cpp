@@ -1,5 +1,6 @@
 #include "point_model.hpp"
 
+#include "costate/local_pattern.hpp"
 #include "costate/plugin_output.hpp"
 
 #include <Eigen/SparseLU>
@@ -65,38 +66,11 @@ void PointModel::BuildPattern() {
   const BlockPattern& pdmv = problem_.Pattern(Block::kDMvDy);
   const BlockPattern& pdndy = problem_.Pattern(Block::kDnDy);
   const BlockPattern& pdndu = problem_.Pattern(Block::kDnDu);
-  const BlockPattern& pdgdy = problem_.Pattern(Block::kDgDy);
-  const BlockPattern& pdgdu = problem_.Pattern(Block::kDgDu);
-  std::vector<int> mark(static_cast<size_t>(ny_) * ny_, -1);
-  auto add = [&](int r, int c) { mark[static_cast<size_t>(c) * ny_ + r] = 1; };
-  for (int e = 0; e < pm.nnz(); ++e) add(pm.row[e], pm.col[e]);
-  for (int e = 0; e < pdmv.nnz(); ++e) add(pdmv.row[e], pdmv.col[e]);
-  for (int e = 0; e < pdndy.nnz(); ++e) add(pdndy.row[e], pdndy.col[e]);
-
-  // Columns of du/dy = -(dg/du)^{-1} dg/dy: control l depends on the dg/dy columns of every
-  // control equation in its connected component of dg/du (as in the Discretisation).
-  std::vector<std::vector<int>> dudy_cols(m_);
-  if (m_ > 0) {
-    std::vector<int> parent(2 * m_);
-    std::iota(parent.begin(), parent.end(), 0);
-    auto find = [&](int a) {
-      while (parent[a] != a) a = parent[a] = parent[parent[a]];
-      return a;
-    };
-    for (int e = 0; e < pdgdu.nnz(); ++e) parent[find(pdgdu.row[e])] = find(m_ + pdgdu.col[e]);
-    std::vector<std::vector<int>> row_cols(m_);
-    for (int e = 0; e < pdgdy.nnz(); ++e) row_cols[pdgdy.row[e]].push_back(pdgdy.col[e]);
-    for (int l = 0; l < m_; ++l) {
-      std::vector<char> used(ny_, 0);
-      for (int i = 0; i < m_; ++i)
-        if (find(i) == find(m_ + l))
-          for (int j : row_cols[i]) used[j] = 1;
-      for (int j = 0; j < ny_; ++j)
-        if (used[j]) dudy_cols[l].push_back(j);
-    }
-    for (int e = 0; e < pdndu.nnz(); ++e)
-      for (int j : dudy_cols[pdndu.col[e]]) add(pdndu.row[e], j);
-  }
+  // The DAE Jacobian's pattern at a point (plugin/local_pattern.hpp), as in the Discretisation.
+  const std::vector<std::vector<int>> dudy_cols = ControlDependence(problem_);
+  const std::vector<char> mask = PointJacobianMask(problem_, dudy_cols);
+  std::vector<int> mark(mask.begin(), mask.end());
+  for (int& v : mark) v = v ? 1 : -1;
 
   pattern_ = SparsePattern();
   pattern_.rows = pattern_.cols = ny_;

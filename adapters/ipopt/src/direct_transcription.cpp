@@ -1118,15 +1118,7 @@ EvalStatus DirectTranscription::IndirectUnknowns(const double* w, const double* 
 }
 
 EvalStatus DirectTranscription::MakeSolution(const double* w, const double* mu, Solution* out, CostateRecovery method) {
-  Solution s;
-  s.model_name = problem_.Name();
-  s.independent = problem_.Independent();
-  s.free_final = problem_.FreeFinal();
-  s.z_initial = problem_.ZInitial();
-  s.state_names = problem_.StateNames();
-  s.control_names = problem_.ControlNames();
-  s.param_names = problem_.ParamNames();
-  s.nodes = mesh_.Nodes();
+  Solution s = Solution::Empty(problem_, mesh_.Nodes());
   std::vector<double> z;
   EvalStatus st = IndirectUnknowns(w, mu, &z, method);
   if (!st.ok()) return st;

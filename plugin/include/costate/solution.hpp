@@ -68,6 +68,8 @@ struct Solution {
   // left empty: it is guessed from the ends (eval_param_guess) when the solution is used.
   // Throws InputError (file:line for unparsable lines).
   static Solution ReadCsv(const std::string& path, const Problem& problem, std::vector<std::string>* notes = nullptr);
+  // The names and the independent variable of `problem` on `nodes`, with no values yet.
+  static Solution Empty(const Problem& problem, std::vector<double> nodes = {});
 
   // The same solution on other nodes: y by linear interpolation in z, midpoint controls by linear
   // interpolation between the old midpoints (held constant beyond the first and last). The new
