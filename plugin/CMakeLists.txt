@@ -15,6 +15,7 @@ add_library(costate_plugin
   src/loader.cpp
   src/local_pattern.cpp
   src/mesh.cpp
+  src/mesh_data.cpp
   src/output_file.cpp
   src/problem.cpp
   src/solution.cpp)

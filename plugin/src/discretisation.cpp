@@ -18,6 +18,7 @@
 #include "costate/control_solver.hpp"
 #include "costate/did_you_mean.hpp"
 #include "costate/local_pattern.hpp"
+#include "costate/mesh_data.hpp"
 #include "costate/plugin_output.hpp"
 #include "costate/errors.hpp"
 
@@ -72,17 +73,11 @@ Discretisation::Discretisation(Problem problem, Mesh mesh, DataTables data, Disc
   size_ = ny_ * (intervals + 1) + r_;
   ResetConstants();
 
-  const double begin = problem_.MeshBegin(), end = problem_.MeshEnd(constants_);
-  const double tol = 1e-12 * std::max({std::fabs(begin), std::fabs(end), end - begin});
-  if (std::fabs(mesh_.Begin() - begin) > tol || std::fabs(mesh_.End() - end) > tol)
-    throw InputError("the mesh spans [" + ShortNumber(mesh_.Begin()) + ", " + ShortNumber(mesh_.End()) + "] but model '" +
-                     problem_.Name() + "' is posed on [" + ShortNumber(begin) + ", " + ShortNumber(end) + "]" +
-                     (problem_.FreeFinal() ? " (free final value: the normalised domain)" : ""));
   if (options_.control_max_iterations < 1 || !(options_.control_tolerance > 0.0) || !(options_.scaling_threshold > 0.0) ||
       options_.threads < 0 || options_.angle_samples < 2)
     throw std::invalid_argument("DiscretisationOptions: control_max_iterations >= 1, control_tolerance > 0, "
                                 "scaling_threshold > 0, angle_samples >= 2 and threads >= 0 are required");
-  CheckDataTables();
+  CheckMeshAndTables(problem_, mesh_, constants_, data_);
   EvaluateData();
   warm_u_.assign(static_cast<size_t>(intervals) * m_, kNaN);
   curvature_.assign(intervals, kNaN);
@@ -204,34 +199,12 @@ EvalStatus Discretisation::ForEachInterval(const std::function<EvalStatus(int k,
 // ---------------------------------------------------------------------------------------------
 // Setup.
 
-void Discretisation::CheckDataTables() const {
-  for (const auto& entry : data_) {
-    if (problem_.FindData(entry.first) < 0)
-      throw InputError("a table is given for unknown data function '" + entry.first + "' of model '" +
-                       problem_.Name() + "'" + Suggestion(entry.first, problem_.DataNames()));
-  }
-  for (const std::string& name : problem_.DataNames()) {
-    const auto it = data_.find(name);
-    if (it == data_.end())
-      throw InputError("no table for data function '" + name + "' of model '" + problem_.Name() + "'");
-    const DataTable& t = it->second;
-    if (!t.Covers(mesh_.Begin()) || !t.Covers(mesh_.End()))
-      throw InputError("the table for data function '" + name + "' (" + t.Origin() + ") covers [" + ShortNumber(t.Begin()) +
-                       ", " + ShortNumber(t.End()) + "] but the mesh spans [" + ShortNumber(mesh_.Begin()) + ", " + ShortNumber(mesh_.End()) + "]");
-  }
-}
-
 void Discretisation::EvaluateData() {
-  const int intervals = mesh_.Intervals();
-  d_node_.assign(static_cast<size_t>(intervals + 1) * nd_, 0.0);
-  dd_node_.assign(d_node_.size(), 0.0);
-  d_mid_.assign(static_cast<size_t>(intervals) * nd_, 0.0);
-  dd_mid_.assign(d_mid_.size(), 0.0);
-  for (int j = 0; j < nd_; ++j) {
-    const DataTable& t = data_.at(problem_.DataNames()[j]);
-    for (int k = 0; k <= intervals; ++k) t.Evaluate(mesh_.Node(k), &d_node_[k * nd_ + j], &dd_node_[k * nd_ + j]);
-    for (int k = 0; k < intervals; ++k) t.Evaluate(mesh_.Midpoint(k), &d_mid_[k * nd_ + j], &dd_mid_[k * nd_ + j]);
-  }
+  MeshData values = EvaluateMeshData(problem_, mesh_, data_);
+  d_node_ = std::move(values.d_node);
+  dd_node_ = std::move(values.dd_node);
+  d_mid_ = std::move(values.d_mid);
+  dd_mid_ = std::move(values.dd_mid);
 }
 
 void Discretisation::BuildPattern() {
@@ -487,7 +460,7 @@ void Discretisation::SetData(const std::string& name, DataTable table) {
   updated.emplace(name, std::move(table));
   std::swap(data_, updated);
   try {
-    CheckDataTables();
+    CheckMeshAndTables(problem_, mesh_, constants_, data_);
   } catch (...) {
     std::swap(data_, updated);
     throw;

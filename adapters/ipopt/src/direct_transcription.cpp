@@ -11,6 +11,7 @@
 
 #include "costate/did_you_mean.hpp"
 #include "costate/errors.hpp"
+#include "costate/mesh_data.hpp"
 #include "costate/plugin_output.hpp"
 
 namespace costate {
@@ -100,32 +101,14 @@ DirectTranscription::DirectTranscription(Problem problem, Mesh mesh, DataTables 
   if (!model.eval_W || !model.eval_S_xx || !model.eval_lagrange || !model.eval_endpoint)
     throw PluginError("plugin of model '" + problem_.Name() + "' lacks eval_W/eval_S_xx/eval_lagrange/eval_endpoint");
 
-  // The same checks as the Discretisation: the mesh spans the model's (normalised) domain, every
-  // data function has a table covering the mesh.
-  const double begin = problem_.MeshBegin(), end = problem_.MeshEnd(constants_);
-  const double tol = 1e-12 * std::max({std::fabs(begin), std::fabs(end), end - begin});
-  if (std::fabs(mesh_.Begin() - begin) > tol || std::fabs(mesh_.End() - end) > tol)
-    throw InputError("the mesh spans [" + ShortNumber(mesh_.Begin()) + ", " + ShortNumber(mesh_.End()) + "] but model '" +
-                     problem_.Name() + "' is posed on [" + ShortNumber(begin) + ", " + ShortNumber(end) + "]");
-  for (const auto& entry : data_)
-    if (problem_.FindData(entry.first) < 0)
-      throw InputError("a table is given for unknown data function '" + entry.first + "' of model '" + problem_.Name() +
-                       "'" + Suggestion(entry.first, problem_.DataNames()));
+  // The same checks and data values as the Discretisation (plugin/mesh_data.hpp).
   const int intervals = mesh_.Intervals();
-  d_node_.assign(static_cast<size_t>(intervals + 1) * nd_, 0.0);
-  dd_node_.assign(d_node_.size(), 0.0);
-  d_mid_.assign(static_cast<size_t>(intervals) * nd_, 0.0);
-  dd_mid_.assign(d_mid_.size(), 0.0);
-  for (int j = 0; j < nd_; ++j) {
-    const auto it = data_.find(problem_.DataNames()[j]);
-    if (it == data_.end())
-      throw InputError("no table for data function '" + problem_.DataNames()[j] + "' of model '" + problem_.Name() + "'");
-    const DataTable& t = it->second;
-    if (!t.Covers(mesh_.Begin()) || !t.Covers(mesh_.End()))
-      throw InputError("the table for data function '" + problem_.DataNames()[j] + "' does not cover the mesh");
-    for (int k = 0; k <= intervals; ++k) t.Evaluate(mesh_.Node(k), &d_node_[k * nd_ + j], &dd_node_[k * nd_ + j]);
-    for (int k = 0; k < intervals; ++k) t.Evaluate(mesh_.Midpoint(k), &d_mid_[k * nd_ + j], &dd_mid_[k * nd_ + j]);
-  }
+  CheckMeshAndTables(problem_, mesh_, constants_, data_);
+  MeshData values = EvaluateMeshData(problem_, mesh_, data_);
+  d_node_ = std::move(values.d_node);
+  dd_node_ = std::move(values.dd_node);
+  d_mid_ = std::move(values.d_mid);
+  dd_mid_ = std::move(values.dd_mid);
 
   zeros_y_.assign(2 * n_, 0.0);
   zeros_u_.assign(std::max(m_, 1), 0.0);

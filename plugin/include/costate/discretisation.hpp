@@ -209,8 +209,7 @@ class Discretisation final : public NonlinearSystem {
  private:
   struct Workspace;
   void BuildPattern();
-  void EvaluateData();
-  void CheckDataTables() const;
+  void EvaluateData();  // d_node_, dd_node_, d_mid_, dd_mid_ from data_ (mesh_data.hpp)
   EvalStatus SolveControls(int k, Workspace& ws);
   EvalStatus ControlStart(int k, Workspace& ws, bool* bounded);
   EvalStatus ControlNewton(int k, Workspace& ws, bool bounded);
