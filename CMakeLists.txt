@@ -34,6 +34,7 @@ endif()
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(CostateModel)
 include(CostatePackage)  # costate_package_dependency(); the installed package (costateConfig.cmake)
+include(CostateBackend)  # costate_optional_backend(): real or stub (adapters/kinsol, ceres, ipopt)
 
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(GINAC REQUIRED IMPORTED_TARGET ginac)

@@ -21,7 +21,7 @@ function(costate_install_package)
   set_target_properties(costate_package PROPERTIES EXPORT_NAME costate)
   target_link_libraries(costate_package INTERFACE costate_run costate_roads)
   target_include_directories(costate_package INTERFACE $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-  set(targets costate_package costate_abi costate_plugin costate_roads costate_symbolic costate_newton costate_backend
+  set(targets costate_package costate_abi costate_plugin costate_roads costate_symbolic costate_newton costate_continuation costate_backend
               costate_kinsol costate_ceres costate_ipopt costate_adapters costate_run)
   if(TARGET costate_idas)
     list(APPEND targets costate_idas)
@@ -37,7 +37,7 @@ function(costate_install_package)
           ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
   install(EXPORT costateTargets NAMESPACE costate:: DESTINATION ${config_dir})
   # The public headers of every folder (ocp.hpp is GiNaC-level, for tests and tools: not installed).
-  foreach(dir plugin roads symbolic adapters/newton adapters/registry adapters/kinsol adapters/ceres adapters/ipopt
+  foreach(dir plugin roads symbolic adapters/newton adapters/continuation adapters/registry adapters/kinsol adapters/ceres adapters/ipopt
               adapters/idas run)
     install(DIRECTORY ${PROJECT_SOURCE_DIR}/${dir}/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
             PATTERN "ocp.hpp" EXCLUDE)

@@ -9,7 +9,7 @@ add_library(costate_run
   src/verify.cpp)
 add_library(costate::run ALIAS costate_run)
 target_include_directories(costate_run PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_link_libraries(costate_run PUBLIC costate::symbolic costate::plugin costate::newton costate::adapters
+target_link_libraries(costate_run PUBLIC costate::symbolic costate::plugin costate::continuation costate::adapters
                                   PRIVATE Threads::Threads)
 target_compile_features(costate_run PUBLIC cxx_std_17)
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")

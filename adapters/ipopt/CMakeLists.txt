@@ -5,44 +5,14 @@ find_package(PkgConfig QUIET)
 if(PKG_CONFIG_FOUND)
   pkg_check_modules(IPOPT QUIET IMPORTED_TARGET ipopt)
 endif()
-if(IPOPT_FOUND)
-  set(costate_ipopt_default ON)
-else()
-  set(costate_ipopt_default OFF)
+if(NOT IPOPT_FOUND)
+  set(IPOPT_FOUND OFF)
 endif()
-option(COSTATE_WITH_IPOPT "Build the Ipopt direct transcription (needs coinor-libipopt-dev, pkg-config ipopt)" ${costate_ipopt_default})
-
-set(costate_ipopt_sources src/direct_transcription.cpp src/ipopt_common.cpp src/ipopt_backend.cpp)
-if(COSTATE_WITH_IPOPT AND IPOPT_FOUND)
-  list(APPEND costate_ipopt_sources src/ipopt_solve.cpp)
-  set(costate_ipopt_real ON)
-else()
-  list(APPEND costate_ipopt_sources src/ipopt_solve_stub.cpp)
-  set(costate_ipopt_real OFF)
-  if(NOT COSTATE_WITH_IPOPT)
-    set(costate_ipopt_reason "costate was configured with -DCOSTATE_WITH_IPOPT=OFF")
-  else()
-    set(costate_ipopt_reason "Ipopt (pkg-config ipopt) was not found when costate was configured")
-    message(WARNING "COSTATE_WITH_IPOPT is ON but pkg-config ipopt was not found: the ipopt backend is a stub")
-  endif()
-endif()
-
-add_library(costate_ipopt ${costate_ipopt_sources})
-add_library(costate::ipopt ALIAS costate_ipopt)
-target_include_directories(costate_ipopt PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_link_libraries(costate_ipopt PUBLIC costate::backend costate::plugin)
-target_compile_features(costate_ipopt PUBLIC cxx_std_17)
-if(costate_ipopt_real)
-  target_link_libraries(costate_ipopt PRIVATE PkgConfig::IPOPT)
-  # Ipopt's headers need HAVE_CSTDDEF (pkg-config passes it too; architecture.md "pitfalls").
-  target_compile_definitions(costate_ipopt PRIVATE HAVE_CSTDDEF)
-  target_compile_definitions(costate_ipopt PUBLIC COSTATE_HAVE_IPOPT=1)
-  costate_package_dependency("pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)")
-else()
-  target_compile_definitions(costate_ipopt PRIVATE COSTATE_IPOPT_UNAVAILABLE_REASON="${costate_ipopt_reason}")
-endif()
-if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
-  target_compile_options(costate_ipopt PRIVATE -Wall -Wextra)
-endif()
+# Ipopt's headers need HAVE_CSTDDEF (pkg-config passes it too; architecture.md "pitfalls").
+costate_optional_backend(ipopt FOUND ${IPOPT_FOUND}
+  DESCRIPTION "Ipopt direct transcription" REQUIRES "Ipopt (coinor-libipopt-dev, pkg-config ipopt)"
+  SOURCES src/direct_transcription.cpp src/ipopt_common.cpp src/ipopt_backend.cpp
+  REAL src/ipopt_solve.cpp STUB src/ipopt_solve_stub.cpp
+  LINK PkgConfig::IPOPT DEFINITIONS HAVE_CSTDDEF PUBLIC_LINK costate::plugin
+  PACKAGE_DEPENDENCY "pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)")
 set_property(GLOBAL PROPERTY COSTATE_IPOPT_REAL ${costate_ipopt_real})  # for tests/ipopt
-message(STATUS "costate: ipopt direct transcription ${costate_ipopt_real}")

@@ -1,40 +1,7 @@
 # costate_kinsol: SUNDIALS KINSOL 6.4 behind SolverBackend, or a stub reporting why it is not built.
 find_package(SUNDIALS 6.4 CONFIG QUIET COMPONENTS kinsol nvecserial sunmatrixsparse sunlinsolklu)
-if(SUNDIALS_FOUND)
-  set(costate_kinsol_default ON)
-else()
-  set(costate_kinsol_default OFF)
-endif()
-option(COSTATE_WITH_KINSOL "Build the KINSOL backend (needs SUNDIALS 6.4 with KLU)" ${costate_kinsol_default})
-
-set(costate_kinsol_sources src/kinsol_options.cpp)
-if(COSTATE_WITH_KINSOL AND SUNDIALS_FOUND)
-  list(APPEND costate_kinsol_sources src/kinsol_backend.cpp)
-  set(costate_kinsol_real ON)
-else()
-  list(APPEND costate_kinsol_sources src/kinsol_backend_stub.cpp)
-  set(costate_kinsol_real OFF)
-  if(NOT COSTATE_WITH_KINSOL)
-    set(costate_kinsol_reason "costate was configured with -DCOSTATE_WITH_KINSOL=OFF")
-  else()
-    set(costate_kinsol_reason "SUNDIALS 6.4 (kinsol, nvecserial, sunmatrixsparse, sunlinsolklu) was not found when costate was configured")
-    message(WARNING "COSTATE_WITH_KINSOL is ON but SUNDIALS 6.4 with KLU was not found: the kinsol backend is a stub")
-  endif()
-endif()
-
-add_library(costate_kinsol ${costate_kinsol_sources})
-add_library(costate::kinsol ALIAS costate_kinsol)
-target_include_directories(costate_kinsol PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_link_libraries(costate_kinsol PUBLIC costate::backend)
-if(costate_kinsol_real)
-  target_link_libraries(costate_kinsol PRIVATE SUNDIALS::kinsol SUNDIALS::nvecserial SUNDIALS::sunmatrixsparse
-                                               SUNDIALS::sunlinsolklu)
-  target_compile_definitions(costate_kinsol PUBLIC COSTATE_HAVE_KINSOL=1)
-  costate_package_dependency("find_dependency(SUNDIALS 6.4 CONFIG COMPONENTS kinsol nvecserial sunmatrixsparse sunlinsolklu)")
-else()
-  target_compile_definitions(costate_kinsol PRIVATE COSTATE_KINSOL_UNAVAILABLE_REASON="${costate_kinsol_reason}")
-endif()
-if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
-  target_compile_options(costate_kinsol PRIVATE -Wall -Wextra)
-endif()
-message(STATUS "costate: kinsol backend ${costate_kinsol_real}")
+costate_optional_backend(kinsol FOUND ${SUNDIALS_FOUND}
+  DESCRIPTION "KINSOL backend" REQUIRES "SUNDIALS 6.4 (kinsol, nvecserial, sunmatrixsparse, sunlinsolklu)"
+  SOURCES src/kinsol_options.cpp REAL src/kinsol_backend.cpp STUB src/kinsol_backend_stub.cpp
+  LINK SUNDIALS::kinsol SUNDIALS::nvecserial SUNDIALS::sunmatrixsparse SUNDIALS::sunlinsolklu
+  PACKAGE_DEPENDENCY "find_dependency(SUNDIALS 6.4 CONFIG COMPONENTS kinsol nvecserial sunmatrixsparse sunlinsolklu)")

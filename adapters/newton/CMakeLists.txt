@@ -1,5 +1,5 @@
-# costate::newton — the default affine-invariant Newton (method.md section 6), its sparse linear
-# algebra (section 4) and parameter continuation (section 5). Sees only plugin/'s NonlinearSystem.
+# costate::newton — the default affine-invariant Newton (method.md section 6) and its sparse linear
+# algebra (section 4). Sees only plugin/'s NonlinearSystem.
 
 # SuiteSparse 5.12 ships no CMake config: UMFPACK is found here beside the top level's KLU target.
 find_path(COSTATE_UMFPACK_INCLUDE_DIR umfpack.h PATH_SUFFIXES suitesparse)
@@ -13,7 +13,7 @@ add_library(costate_newton
   src/klu_solver.cpp
   src/umfpack_solver.cpp
   src/newton_solver.cpp
-  src/continuation.cpp)
+  src/newton_backend.cpp)  # the solver behind SolverBackend (adapters/registry's interface)
 add_library(costate::newton ALIAS costate_newton)
 target_include_directories(costate_newton
   PUBLIC
@@ -22,7 +22,7 @@ target_include_directories(costate_newton
   PRIVATE
     ${CMAKE_CURRENT_SOURCE_DIR}/src
     ${COSTATE_UMFPACK_INCLUDE_DIR})
-target_link_libraries(costate_newton PRIVATE SuiteSparse::KLU ${COSTATE_UMFPACK_LIBRARY})
+target_link_libraries(costate_newton PUBLIC costate::backend PRIVATE SuiteSparse::KLU ${COSTATE_UMFPACK_LIBRARY})
 target_compile_features(costate_newton PUBLIC cxx_std_17)
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   target_compile_options(costate_newton PRIVATE -Wall -Wextra -Wpedantic)

@@ -10,9 +10,7 @@ target_include_directories(costate_backend PUBLIC $<BUILD_INTERFACE:${CMAKE_CURR
 target_link_libraries(costate_backend PUBLIC costate::plugin)
 target_compile_features(costate_backend PUBLIC cxx_std_17)
 
-add_library(costate_adapters
-  src/registry.cpp
-  src/newton_backend.cpp)
+add_library(costate_adapters src/registry.cpp)
 add_library(costate::adapters ALIAS costate_adapters)
 target_link_libraries(costate_adapters PUBLIC costate::backend costate::newton costate_kinsol costate_ceres costate_ipopt)
 

@@ -12,7 +12,7 @@
 #include "costate/adapters/backend.hpp"
 #include "costate/adapters/registry.hpp"
 #include "costate/discretisation.hpp"
-#include "costate/newton/continuation.hpp"
+#include "costate/continuation/continuation.hpp"
 #include "costate/symbolic/generator.hpp"
 
 namespace costate::test {

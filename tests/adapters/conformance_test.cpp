@@ -9,7 +9,7 @@
 #include <map>
 
 #include "adapter_test_support.hpp"
-#include "costate/adapters/newton_backend.hpp"
+#include "costate/newton/newton_backend.hpp"
 
 namespace {
 

@@ -7,7 +7,7 @@
 #include "adapter_test_support.hpp"
 #include "costate/adapters/ceres_backend.hpp"
 #include "costate/adapters/kinsol_backend.hpp"
-#include "costate/adapters/newton_backend.hpp"
+#include "costate/newton/newton_backend.hpp"
 
 using costate::test::Backend;
 

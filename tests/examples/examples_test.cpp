@@ -6,7 +6,7 @@
 #include <string>
 
 #include "costate/discretisation.hpp"
-#include "costate/newton/continuation.hpp"
+#include "costate/continuation/continuation.hpp"
 #include "costate/newton/newton_solver.hpp"
 #include "costate/symbolic/generator.hpp"
 

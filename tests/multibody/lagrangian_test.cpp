@@ -8,7 +8,7 @@
 #include <functional>
 
 #include "costate/discretisation.hpp"
-#include "costate/newton/continuation.hpp"
+#include "costate/continuation/continuation.hpp"
 #include "costate/newton/newton_solver.hpp"
 #include "costate/run/run.hpp"
 #include "costate/symbolic/ocp.hpp"

@@ -5,7 +5,7 @@
 #include "costate/adapters/ceres_backend.hpp"
 #include "costate/adapters/ipopt_backend.hpp"
 #include "costate/adapters/kinsol_backend.hpp"
-#include "costate/adapters/newton_backend.hpp"
+#include "costate/newton/newton_backend.hpp"
 
 namespace costate {
 

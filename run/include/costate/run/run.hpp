@@ -29,7 +29,7 @@
 #include <vector>
 
 #include "costate/data_table.hpp"
-#include "costate/newton/continuation.hpp"
+#include "costate/continuation/continuation.hpp"
 #include "costate/run/model.hpp"
 #include "costate/run/summary.hpp"
 #include "costate/solution.hpp"

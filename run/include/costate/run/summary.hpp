@@ -10,7 +10,7 @@
 
 #include "costate/adapters/backend.hpp"
 #include "costate/discretisation.hpp"
-#include "costate/newton/continuation.hpp"
+#include "costate/continuation/continuation.hpp"
 
 namespace costate {
 

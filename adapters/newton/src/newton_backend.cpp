@@ -1,4 +1,4 @@
-#include "costate/adapters/newton_backend.hpp"
+#include "costate/newton/newton_backend.hpp"
 
 #include <chrono>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "costate/newton/continuation.hpp"
+#include "costate/continuation/continuation.hpp"
 
 #include <algorithm>
 #include <cctype>
