@@ -384,18 +384,46 @@ NewtonSummary NewtonSolver::Solve(NonlinearSystem& system, std::vector<double>* 
   return Solve(system, z->data());
 }
 
-NewtonSummary NewtonSolver::Solve(NonlinearSystem& system, double* z_out) {
-  const Clock::time_point start = Clock::now();
-  const NewtonOptions& opt = options_;
-  NewtonSummary summary;
-  summary.initial_scaled_residual = kNaN;
-  summary.final_scaled_residual = kNaN;
-  summary.final_scaled_correction = kNaN;
-  std::ostream* log = opt.print_level > 0 ? opt.log : nullptr;
+// One Solve: the workspace (iterates, corrections, weights, the summary it fills) and the steps of
+// an iteration (method.md section 6): the Jacobian and its factorisation, the Newton correction,
+// the predicted damping, the search for a damping that passes the monotonicity test, and the
+// acceptance. A step that ends the solve returns false after Finish.
+class NewtonSolver::Run {
+ public:
+  Run(NewtonSolver& solver, NonlinearSystem& system, double* z_out)
+      : solver_(solver), opt(solver.options_), system(system), z_out(z_out), start(Clock::now()),
+        log(opt.print_level > 0 ? opt.log : nullptr) {
+    summary.initial_scaled_residual = kNaN;
+    summary.final_scaled_residual = kNaN;
+    summary.final_scaled_correction = kNaN;
+  }
 
-  LinearSolverStatistics statistics_before;
-  auto finish = [&](NewtonStatus status, std::string message) -> NewtonSummary& {
-    // A root of F is not yet an optimum: the system may reject it (the minimum principle).
+  NewtonSummary Solve() {
+    if (!Setup() || !EvaluateStart()) return summary;
+    for (int k = 0; k < opt.max_iterations; ++k) {
+      NewtonIterationRecord record;
+      record.iteration = k;
+      if (!FactoriseJacobian(k, &record) || !NewtonCorrection(k, &record)) return summary;
+      if (norm_dz <= opt.tolerance) return ConvergedAtStart(&record);
+      if (!PredictDamping(k, &record) || !SearchDamping(k, &record)) return summary;
+      Accept(&record);
+      // ---- Step 6: converged after a full step with a small simplified correction.
+      if (lambda == 1.0 && norm_dzbar <= opt.tolerance) return ConvergedAfterStep();
+      if (!AskCallback(k, record)) return summary;
+    }
+    WriteBack();
+    Finish(NewtonStatus::kIterationLimit,
+           "no convergence in " + std::to_string(opt.max_iterations) + " iterations (scaled correction " +
+               FormatDouble(summary.final_scaled_correction) + ", tolerance " + FormatDouble(opt.tolerance) + ")");
+    return summary;
+  }
+
+ private:
+  void WriteBack() { std::copy(z.begin(), z.end(), z_out); }
+
+  // Ends the solve with `status`; a root of F is not yet an optimum: the system may reject it
+  // (the minimum principle). Always returns false.
+  bool Finish(NewtonStatus status, std::string message) {
     if (status == NewtonStatus::kConverged && opt.check_root) {
       std::string defect;
       try {
@@ -410,8 +438,8 @@ NewtonSummary NewtonSolver::Solve(NonlinearSystem& system, double* z_out) {
     }
     summary.status = status;
     summary.message = std::move(message);
-    if (linear_solver_) {
-      const LinearSolverStatistics& now = linear_solver_->statistics();
+    if (solver_.linear_solver_) {
+      const LinearSolverStatistics& now = solver_.linear_solver_->statistics();
       LinearSolverStatistics& s = summary.linear_solver_statistics;
       s.analyses = now.analyses - statistics_before.analyses;
       s.factorisations = now.factorisations - statistics_before.factorisations;
@@ -422,161 +450,146 @@ NewtonSummary NewtonSolver::Solve(NonlinearSystem& system, double* z_out) {
     }
     summary.timings.total = SecondsSince(start);
     if (log) *log << summary.BriefReport() << "\n";
-    return summary;
-  };
+    return false;
+  }
+  bool Fail(NewtonStatus status, std::string message) {
+    WriteBack();
+    return Finish(status, std::move(message));
+  }
 
   // ---- Setup: everything that can be wrong before the first iteration is kInvalidInput.
-  std::string why;
-  if (!opt.IsValid(&why)) return finish(NewtonStatus::kInvalidInput, why);
-  const int n = system.Size();
-  const SparsePattern& pattern = system.JacobianPattern();
-  summary.size = n;
-  summary.nnz = pattern.nnz();
-  if (n < 0 || pattern.rows != n || pattern.cols != n) {
-    return finish(NewtonStatus::kInvalidInput, "Jacobian pattern is " + std::to_string(pattern.rows) + " x " +
-                                                   std::to_string(pattern.cols) + " for " + std::to_string(n) +
-                                                   " unknowns");
-  }
-  if (!CheckSquarePattern(pattern, &why)) return finish(NewtonStatus::kInvalidInput, "Jacobian " + why);
+  bool Setup() {
+    std::string why;
+    if (!opt.IsValid(&why)) return Finish(NewtonStatus::kInvalidInput, why);
+    n = system.Size();
+    pattern = &system.JacobianPattern();
+    summary.size = n;
+    summary.nnz = pattern->nnz();
+    if (n < 0 || pattern->rows != n || pattern->cols != n) {
+      return Finish(NewtonStatus::kInvalidInput, "Jacobian pattern is " + std::to_string(pattern->rows) + " x " +
+                                                     std::to_string(pattern->cols) + " for " + std::to_string(n) +
+                                                     " unknowns");
+    }
+    if (!CheckSquarePattern(*pattern, &why)) return Finish(NewtonStatus::kInvalidInput, "Jacobian " + why);
 
-  std::vector<double> threshold(n, 0.0);
-  system.ScalingThresholds(threshold.data());
-  std::vector<int> group(n, 0);
-  system.ScalingGroups(group.data());
-  int groups = 0;
-  for (int i = 0; i < n; ++i) {
-    if (group[i] < 0 || group[i] >= n)
-      return finish(NewtonStatus::kInvalidInput, "scaling group of " + SafeUnknownName(system, i) + " is " +
-                                                     std::to_string(group[i]) + ", not in [0, " + std::to_string(n) + ")");
-    groups = std::max(groups, group[i] + 1);
-  }
-  std::vector<double> group_max(groups, 0.0);
-  for (int i = 0; i < n; ++i) {
-    if (!(threshold[i] > 0.0) || !std::isfinite(threshold[i])) {
-      return finish(NewtonStatus::kInvalidInput, "scaling threshold of " + SafeUnknownName(system, i) +
-                                                     " must be positive and finite, got " +
-                                                     FormatDouble(threshold[i]));
+    threshold.assign(n, 0.0);
+    system.ScalingThresholds(threshold.data());
+    group.assign(n, 0);
+    system.ScalingGroups(group.data());
+    int groups = 0;
+    for (int i = 0; i < n; ++i) {
+      if (group[i] < 0 || group[i] >= n)
+        return Finish(NewtonStatus::kInvalidInput, "scaling group of " + SafeUnknownName(system, i) + " is " +
+                                                       std::to_string(group[i]) + ", not in [0, " + std::to_string(n) + ")");
+      groups = std::max(groups, group[i] + 1);
     }
-  }
-  std::vector<double> z(z_out, z_out + n);
-  for (int i = 0; i < n; ++i) {
-    if (!std::isfinite(z[i])) {
-      return finish(NewtonStatus::kInvalidInput,
-                    "start value of " + SafeUnknownName(system, i) + " is " + FormatDouble(z[i]));
+    group_max.assign(groups, 0.0);
+    for (int i = 0; i < n; ++i) {
+      if (!(threshold[i] > 0.0) || !std::isfinite(threshold[i])) {
+        return Finish(NewtonStatus::kInvalidInput, "scaling threshold of " + SafeUnknownName(system, i) +
+                                                       " must be positive and finite, got " + FormatDouble(threshold[i]));
+      }
     }
-  }
+    z.assign(z_out, z_out + n);
+    for (int i = 0; i < n; ++i) {
+      if (!std::isfinite(z[i]))
+        return Finish(NewtonStatus::kInvalidInput, "start value of " + SafeUnknownName(system, i) + " is " + FormatDouble(z[i]));
+    }
 
-  if (!linear_solver_) {
-    linear_solver_ = MakeLinearSolver(opt.linear_solver, opt.linear_solver_options);
-    analysed_ = false;
-  }
-  summary.linear_solver = linear_solver_->Name();
-  statistics_before = linear_solver_->statistics();
-  if (!analysed_ || !SamePattern(analysed_pattern_, pattern)) {
-    ScopedTimer timer(&summary.timings.analysis);
-    analysed_ = false;
-    if (linear_solver_->Analyse(pattern) != LinearSolverStatus::kOk) {
-      return finish(NewtonStatus::kLinearSolverFailed, "analysis of the Jacobian pattern failed: " +
-                                                           linear_solver_->message());
+    if (!solver_.linear_solver_) {
+      solver_.linear_solver_ = MakeLinearSolver(opt.linear_solver, opt.linear_solver_options);
+      solver_.analysed_ = false;
     }
-    analysed_pattern_ = pattern;
-    analysed_ = true;
+    linear = solver_.linear_solver_.get();
+    summary.linear_solver = linear->Name();
+    statistics_before = linear->statistics();
+    if (!solver_.analysed_ || !SamePattern(solver_.analysed_pattern_, *pattern)) {
+      ScopedTimer timer(&summary.timings.analysis);
+      solver_.analysed_ = false;
+      if (linear->Analyse(*pattern) != LinearSolverStatus::kOk)
+        return Finish(NewtonStatus::kLinearSolverFailed, "analysis of the Jacobian pattern failed: " + linear->message());
+      solver_.analysed_pattern_ = *pattern;
+      solver_.analysed_ = true;
+    }
+    f.resize(n);
+    f_trial.resize(n);
+    values.resize(pattern->nnz());
+    row_scale.assign(n, 0.0);
+    for (std::vector<double>* v : {&weight, &dz, &dzbar, &z_trial, &dz_previous, &dzbar_previous, &z_saved, &f_saved, &dzbar_saved})
+      v->resize(n);
+    z_previous = z;
+    return true;
   }
 
   // ---- Start point.
-  std::vector<double> f(n), f_trial(n), values(pattern.nnz()), row_scale(n, 0.0);
-  std::vector<double> weight(n), dz(n), dzbar(n), z_trial(n), z_previous(z);
-  std::vector<double> dz_previous(n), dzbar_previous(n);
-  // The accepted trial of an iteration is kept aside while a larger step is retried.
-  std::vector<double> z_saved(n), f_saved(n), dzbar_saved(n);
-  std::string message;
-  Evaluation evaluation;
-  {
-    ScopedTimer timer(&summary.timings.evaluation);
-    evaluation = EvaluateResidual(system, z, &f, &message);
-    ++summary.residual_evaluations;
+  bool EvaluateStart() {
+    if (!EvaluateAt(z, &f)) {
+      return Finish(evaluation == Evaluation::kRecoverable ? NewtonStatus::kNonFiniteResidual : NewtonStatus::kEvaluationFailed,
+                    "residual at the start point: " + message);
+    }
+    if (opt.record_iterates) summary.iterates.push_back(z);
+    if (log) PrintHeader(*log);
+    return true;
   }
-  if (evaluation == Evaluation::kRecoverable) {
-    return finish(NewtonStatus::kNonFiniteResidual, "residual at the start point: " + message);
-  }
-  if (evaluation == Evaluation::kFatal) {
-    return finish(NewtonStatus::kEvaluationFailed, "residual at the start point: " + message);
-  }
-  if (opt.record_iterates) summary.iterates.push_back(z);
-  if (log) PrintHeader(*log);
 
-  bool have_previous = false;
-  double lambda_previous = 1.0;
-  int consecutive_relaxed = 0;  // steps in a row accepted only by the relaxed test
-  auto write_back = [&]() { std::copy(z.begin(), z.end(), z_out); };
+  // F at `at` into *out; false (evaluation and message set) when it cannot be evaluated.
+  bool EvaluateAt(const std::vector<double>& at, std::vector<double>* out) {
+    ScopedTimer timer(&summary.timings.evaluation);
+    evaluation = EvaluateResidual(system, at, out, &message);
+    ++summary.residual_evaluations;
+    return evaluation == Evaluation::kOk;
+  }
 
   // Solves J_k x = -rhs into x (copying rhs). False with a message on failure.
-  auto solve_correction = [&](const std::vector<double>& rhs, std::vector<double>* x) -> bool {
+  bool SolveCorrection(const std::vector<double>& rhs, std::vector<double>* x) {
     ScopedTimer timer(&summary.timings.solve);
     for (int i = 0; i < n; ++i) (*x)[i] = -rhs[i];
-    return linear_solver_->Solve(x->data()) == LinearSolverStatus::kOk;
-  };
+    return linear->Solve(x->data()) == LinearSolverStatus::kOk;
+  }
 
-  for (int k = 0; k < opt.max_iterations; ++k) {
-    NewtonIterationRecord record;
-    record.iteration = k;
-
+  // ---- The Jacobian J_k, factorised once for the Newton and all simplified corrections.
+  bool FactoriseJacobian(int k, NewtonIterationRecord* record) {
     // Scaling weights w_i = max(threshold_i, (|z_i^k| + |z_i^{k-1}|) / 2): the norm follows the size
     // of the unknowns, so "1e-10" is relative wherever an unknown is above its threshold (and see
     // the group scaling below, once dZ is known).
-    for (int i = 0; i < n; ++i) {
-      weight[i] = std::max(threshold[i], 0.5 * (std::fabs(z[i]) + std::fabs(z_previous[i])));
-    }
-
-    // ---- Jacobian J_k, factorised once for the Newton and all simplified corrections.
+    for (int i = 0; i < n; ++i) weight[i] = std::max(threshold[i], 0.5 * (std::fabs(z[i]) + std::fabs(z_previous[i])));
     {
       ScopedTimer timer(&summary.timings.evaluation);
-      evaluation = EvaluateJacobian(system, pattern, z, &values, &message);
+      evaluation = EvaluateJacobian(system, *pattern, z, &values, &message);
       ++summary.jacobian_evaluations;
     }
-    if (evaluation != Evaluation::kOk) {
-      write_back();
-      return finish(NewtonStatus::kEvaluationFailed,
-                    "Jacobian at iteration " + std::to_string(k) + ": " + message);
-    }
+    if (evaluation != Evaluation::kOk)
+      return Fail(NewtonStatus::kEvaluationFailed, "Jacobian at iteration " + std::to_string(k) + ": " + message);
     LinearSolverStatus factor_status;
     {
       ScopedTimer timer(&summary.timings.factorisation);
-      factor_status = linear_solver_->Factorise(values.data());
+      factor_status = linear->Factorise(values.data());
     }
     if (factor_status == LinearSolverStatus::kSingular) {
-      write_back();
-      const int column = linear_solver_->singular_column();
+      const int column = linear->singular_column();
       std::string what = column >= 0 && column < n
-                             ? "no pivot for " + SafeUnknownName(system, column) + " (column " +
-                                   std::to_string(column) + ")"
-                             : linear_solver_->message();
-      return finish(NewtonStatus::kSingularJacobian,
-                    "Jacobian is singular at iteration " + std::to_string(k) + ": " + what);
+                             ? "no pivot for " + SafeUnknownName(system, column) + " (column " + std::to_string(column) + ")"
+                             : linear->message();
+      return Fail(NewtonStatus::kSingularJacobian, "Jacobian is singular at iteration " + std::to_string(k) + ": " + what);
     }
-    if (factor_status != LinearSolverStatus::kOk) {
-      write_back();
-      return finish(NewtonStatus::kLinearSolverFailed,
-                    "factorisation at iteration " + std::to_string(k) + ": " + linear_solver_->message());
-    }
-    ComputeRowScale(pattern, values, weight, &row_scale);
-    record.scaled_residual = ScaledResidual(f, row_scale);
-    if (k == 0) summary.initial_scaled_residual = record.scaled_residual;
-    summary.final_scaled_residual = record.scaled_residual;
+    if (factor_status != LinearSolverStatus::kOk)
+      return Fail(NewtonStatus::kLinearSolverFailed, "factorisation at iteration " + std::to_string(k) + ": " + linear->message());
+    ComputeRowScale(*pattern, values, weight, &row_scale);
+    record->scaled_residual = ScaledResidual(f, row_scale);
+    if (k == 0) summary.initial_scaled_residual = record->scaled_residual;
+    summary.final_scaled_residual = record->scaled_residual;
+    return true;
+  }
 
-    // ---- Step 1: Newton correction dZ = -J_k^{-1} F(Z^k).
-    if (!solve_correction(f, &dz)) {
-      write_back();
-      return finish(NewtonStatus::kLinearSolverFailed,
-                    "solve at iteration " + std::to_string(k) + ": " + linear_solver_->message());
-    }
+  // ---- Step 1: the Newton correction dZ = -J_k^{-1} F(Z^k) and its scaled norm.
+  bool NewtonCorrection(int k, NewtonIterationRecord* record) {
+    if (!SolveCorrection(f, &dz))
+      return Fail(NewtonStatus::kLinearSolverFailed, "solve at iteration " + std::to_string(k) + ": " + linear->message());
     if (!AllFinite(dz)) {
       // Only a (numerically) singular matrix produces this from finite data.
-      write_back();
-      return finish(NewtonStatus::kSingularJacobian, "Newton correction at iteration " + std::to_string(k) +
-                                                         " is not finite (Jacobian numerically singular, rcond " +
-                                                         FormatDouble(linear_solver_->statistics().last_rcond) +
-                                                         ")");
+      return Fail(NewtonStatus::kSingularJacobian, "Newton correction at iteration " + std::to_string(k) +
+                                                       " is not finite (Jacobian numerically singular, rcond " +
+                                                       FormatDouble(linear->statistics().last_rcond) + ")");
     }
     // Group scaling: w_i >= group_scaling * the largest |z| or |z + dZ| of its group, so a zero
     // crossing is measured against its state's size; a group still zero (the costates of a first
@@ -587,134 +600,133 @@ NewtonSummary NewtonSolver::Solve(NonlinearSystem& system, double* z_out) {
         group_max[group[i]] = std::max({group_max[group[i]], std::fabs(z[i]), std::fabs(z[i] + dz[i])});
       for (int i = 0; i < n; ++i) weight[i] = std::max(weight[i], opt.group_scaling * group_max[group[i]]);
     }
-    const double norm_dz = ScaledNorm(dz, weight);
-    record.correction = norm_dz;
+    norm_dz = ScaledNorm(dz, weight);
+    record->correction = norm_dz;
     summary.final_scaled_correction = norm_dz;
+    return true;
+  }
 
-    // Converged at the start of the iteration: Z^k + dZ is within the tolerance.
-    if (norm_dz <= opt.tolerance) {
-      for (int i = 0; i < n; ++i) z_trial[i] = z[i] + dz[i];
-      {
-        ScopedTimer timer(&summary.timings.evaluation);
-        evaluation = EvaluateResidual(system, z_trial, &f_trial, &message);
-        ++summary.residual_evaluations;
-      }
-      if (evaluation == Evaluation::kOk) {
-        z.swap(z_trial);
-        f.swap(f_trial);
-        summary.final_scaled_residual = ScaledResidual(f, row_scale);
-        ++summary.iterations;
-      }
-      record.damping = 1.0;
-      record.predicted_damping = 1.0;
-      record.simplified_correction = kNaN;
-      record.corrected_damping = kNaN;
-      record.contraction = kNaN;
-      record.trials = 0;
-      record.time = SecondsSince(start);
-      summary.history.push_back(record);
-      if (opt.record_iterates) summary.iterates.push_back(z);
-      if (log) PrintRow(*log, record);
-      write_back();
-      return finish(NewtonStatus::kConverged, "");
+  // Converged at the start of the iteration: Z^k + dZ is within the tolerance.
+  NewtonSummary ConvergedAtStart(NewtonIterationRecord* record) {
+    for (int i = 0; i < n; ++i) z_trial[i] = z[i] + dz[i];
+    if (EvaluateAt(z_trial, &f_trial)) {
+      z.swap(z_trial);
+      f.swap(f_trial);
+      summary.final_scaled_residual = ScaledResidual(f, row_scale);
+      ++summary.iterations;
     }
+    record->damping = 1.0;
+    record->predicted_damping = 1.0;
+    record->simplified_correction = kNaN;
+    record->corrected_damping = kNaN;
+    record->contraction = kNaN;
+    record->trials = 0;
+    record->time = SecondsSince(start);
+    summary.history.push_back(*record);
+    if (opt.record_iterates) summary.iterates.push_back(z);
+    if (log) PrintRow(*log, *record);
+    Fail(NewtonStatus::kConverged, "");
+    return summary;
+  }
 
-    // ---- Step 2: predicted damping from the previous step (Deuflhard's a-priori estimate).
-    double lambda = opt.initial_damping;
+  // At the round-off level the corrections are noise: no damping passes the monotonicity test,
+  // yet the iterate is as accurate as the arithmetic allows.
+  bool AtRoundoffLevel() const { return norm_dz <= opt.roundoff_factor * opt.tolerance; }
+  bool FinishAtRoundoffLevel(int k) {
+    return Fail(NewtonStatus::kConverged, "the correction " + FormatDouble(norm_dz) + " stagnates at the round-off level (tolerance " +
+                                              FormatDouble(opt.tolerance) + ", accepted below " + FormatDouble(opt.roundoff_factor) +
+                                              " times it) at iteration " + std::to_string(k));
+  }
+
+  // ---- Step 2: the predicted damping from the previous step (Deuflhard's a-priori estimate), and
+  // the acceptance factor of the monotonicity test.
+  bool PredictDamping(int k, NewtonIterationRecord* record) {
+    lambda = opt.initial_damping;
     if (have_previous) {
       const double numerator = ScaledNorm(dz_previous, weight) * ScaledNorm(dzbar_previous, weight);
       const double denominator = ScaledNormOfDifference(dzbar_previous, 1.0, dz, weight) * norm_dz;
       const double mu = denominator > 0.0 ? numerator / denominator * lambda_previous : kInf;
       lambda = std::min(1.0, mu);
     }
-    record.predicted_damping = lambda;
-    // At the round-off level the corrections are noise: no damping passes the monotonicity test,
-    // yet the iterate is as accurate as the arithmetic allows.
-    auto at_roundoff_level = [&]() { return norm_dz <= opt.roundoff_factor * opt.tolerance; };
-    auto finish_at_roundoff_level = [&]() -> NewtonSummary& {
-      write_back();
-      return finish(NewtonStatus::kConverged,
-                    "the correction " + FormatDouble(norm_dz) + " stagnates at the round-off level (tolerance " +
-                        FormatDouble(opt.tolerance) + ", accepted below " + FormatDouble(opt.roundoff_factor) +
-                        " times it) at iteration " + std::to_string(k));
-    };
+    record->predicted_damping = lambda;
     if (!(lambda >= opt.lambda_min)) {
-      if (at_roundoff_level()) return finish_at_roundoff_level();
-      write_back();
-      return finish(NewtonStatus::kDampingTooSmall,
-                    "predicted damping factor " + FormatDouble(lambda) + " below lambda_min " +
-                        FormatDouble(opt.lambda_min) + " at iteration " + std::to_string(k) +
-                        " (the problem is too nonlinear from this point: try continuation or a better start)");
+      if (AtRoundoffLevel()) return FinishAtRoundoffLevel(k);
+      return Fail(NewtonStatus::kDampingTooSmall,
+                  "predicted damping factor " + FormatDouble(lambda) + " below lambda_min " + FormatDouble(opt.lambda_min) +
+                      " at iteration " + std::to_string(k) +
+                      " (the problem is too nonlinear from this point: try continuation or a better start)");
     }
-
     // Relaxed acceptance far from the solution (the paper's C >> 1), Deuflhard's C = 1 near it.
-    const double measure =
-        opt.relaxation_measure == RelaxationMeasure::kScaledResidual ? record.scaled_residual : norm_dz;
-    const double acceptance = measure > opt.large_residual_threshold && consecutive_relaxed < opt.relaxed_step_limit
-                                  ? opt.relaxed_acceptance
-                                  : 1.0;
-    record.acceptance_factor = acceptance;
+    const double measure = opt.relaxation_measure == RelaxationMeasure::kScaledResidual ? record->scaled_residual : norm_dz;
+    acceptance = measure > opt.large_residual_threshold && consecutive_relaxed < opt.relaxed_step_limit ? opt.relaxed_acceptance : 1.0;
+    record->acceptance_factor = acceptance;
+    return true;
+  }
 
-    // ---- Steps 3-5: trial points until one passes the monotonicity test.
-    bool have_saved = false;   // an accepted trial is set aside while a larger step is retried
+  // Returns false when lambda cannot be reduced any further.
+  bool Reduce(double proposal) {
+    if (lambda <= opt.lambda_min) return false;
+    lambda = std::max(opt.lambda_min, proposal);  // one last trial exactly at lambda_min
+    return true;
+  }
+
+  // The accepted trial of an iteration is kept aside while a larger step is retried.
+  struct SavedTrial {
+    bool have = false;
+    double lambda = 0.0, theta = 0.0, mu_prime = 0.0, norm_dzbar = 0.0;
+  };
+  void Save(SavedTrial* saved) {
+    z_saved.swap(z_trial);
+    f_saved.swap(f_trial);
+    dzbar_saved.swap(dzbar);
+    *saved = {true, lambda, theta, mu_prime, norm_dzbar};
+  }
+  void Restore(const SavedTrial& saved) {
+    z_trial.swap(z_saved);
+    f_trial.swap(f_saved);
+    dzbar.swap(dzbar_saved);
+    lambda = saved.lambda;
+    theta = saved.theta;
+    mu_prime = saved.mu_prime;
+    norm_dzbar = saved.norm_dzbar;
+  }
+
+  // ---- Steps 3-5: trial points Z^k + lambda dZ until one passes the monotonicity test
+  // theta = ||dZbar|| / ||dZ|| <= acceptance (1 - lambda / 2), with a larger step retried after an
+  // accepted one when the corrected damping mu' promises it.
+  bool SearchDamping(int k, NewtonIterationRecord* record) {
+    SavedTrial saved;
     int retries = 0;
-    double rejected = kInf;    // the shortest step rejected in this iteration
-    double theta = kNaN, mu_prime = kNaN, norm_dzbar = kNaN;
-    double saved_lambda = 0.0, saved_theta = 0.0, saved_mu_prime = 0.0, saved_norm_dzbar = 0.0;
+    double rejected = kInf;  // the shortest step rejected in this iteration
+    theta = kNaN;
+    mu_prime = kNaN;
+    norm_dzbar = kNaN;
     int trials = 0;
-    // Returns false when lambda cannot be reduced any further.
-    auto reduce = [&](double proposal) -> bool {
-      if (lambda <= opt.lambda_min) return false;
-      lambda = std::max(opt.lambda_min, proposal);  // one last trial exactly at lambda_min
-      return true;
-    };
-    auto restore_saved = [&]() {
-      z_trial.swap(z_saved);
-      f_trial.swap(f_saved);
-      dzbar.swap(dzbar_saved);
-      lambda = saved_lambda;
-      theta = saved_theta;
-      mu_prime = saved_mu_prime;
-      norm_dzbar = saved_norm_dzbar;
-    };
-
     while (true) {
       ++trials;
       for (int i = 0; i < n; ++i) z_trial[i] = z[i] + lambda * dz[i];
-      {
-        ScopedTimer timer(&summary.timings.evaluation);
-        evaluation = EvaluateResidual(system, z_trial, &f_trial, &message);
-        ++summary.residual_evaluations;
-      }
-      if (evaluation == Evaluation::kFatal) {
-        write_back();
-        return finish(NewtonStatus::kEvaluationFailed, "residual at a trial point of iteration " +
-                                                           std::to_string(k) + ": " + message);
-      }
-      if (evaluation == Evaluation::kRecoverable) {
+      if (!EvaluateAt(z_trial, &f_trial)) {
+        if (evaluation == Evaluation::kFatal)
+          return Fail(NewtonStatus::kEvaluationFailed, "residual at a trial point of iteration " + std::to_string(k) + ": " + message);
         // Outside the domain of the model (a NaN, a barrier crossed): a shorter step may be inside.
         ++summary.rejected_trials;
         rejected = std::min(rejected, lambda);
         if (log && opt.print_level >= 2) PrintTrial(*log, lambda, kNaN, kNaN, kNaN, ("not evaluable: " + message).c_str());
-        if (have_saved) {
-          restore_saved();
+        if (saved.have) {
+          Restore(saved);
           break;
         }
-        if (!reduce(0.5 * lambda)) {
-          write_back();
-          return finish(NewtonStatus::kDampingTooSmall,
-                        "damping factor reached lambda_min " + FormatDouble(opt.lambda_min) + " at iteration " +
-                            std::to_string(k) + "; the last trial point could not be evaluated: " + message);
+        if (!Reduce(0.5 * lambda)) {
+          return Fail(NewtonStatus::kDampingTooSmall, "damping factor reached lambda_min " + FormatDouble(opt.lambda_min) +
+                                                          " at iteration " + std::to_string(k) +
+                                                          "; the last trial point could not be evaluated: " + message);
         }
         continue;
       }
 
       // Simplified correction with the same factorisation: dZbar = -J_k^{-1} F(trial).
-      if (!solve_correction(f_trial, &dzbar)) {
-        write_back();
-        return finish(NewtonStatus::kLinearSolverFailed,
-                      "solve at iteration " + std::to_string(k) + ": " + linear_solver_->message());
-      }
+      if (!SolveCorrection(f_trial, &dzbar))
+        return Fail(NewtonStatus::kLinearSolverFailed, "solve at iteration " + std::to_string(k) + ": " + linear->message());
       norm_dzbar = ScaledNorm(dzbar, weight);
       theta = norm_dzbar / norm_dz;
       // Corrected (a-posteriori) damping mu' = (1/2) ||dZ|| lambda^2 / ||dZbar - (1 - lambda) dZ||.
@@ -725,22 +737,13 @@ NewtonSummary NewtonSolver::Solve(NonlinearSystem& system, double* z_out) {
       if (theta <= bound) {
         // The larger step min(1, mu'), but never one already rejected in this iteration: between
         // the two, the geometric mean (a bisection in log lambda; up to max_retries times).
-        const double larger = opt.bracket_damping && rejected < kInf
-                                  ? std::min({1.0, mu_prime, std::sqrt(lambda * rejected)})
-                                  : std::min(1.0, mu_prime);
+        const double larger = opt.bracket_damping && rejected < kInf ? std::min({1.0, mu_prime, std::sqrt(lambda * rejected)})
+                                                                     : std::min(1.0, mu_prime);
         const int max_retries = opt.bracket_damping ? 3 : 1;
         if (opt.retry_larger_step && retries < max_retries && lambda < 1.0 && mu_prime >= 4.0 * lambda &&
             (!opt.bracket_damping || larger >= 2.0 * lambda)) {
           if (log && opt.print_level >= 2) PrintTrial(*log, lambda, theta, bound, mu_prime, "accepted, retry larger");
-          // Keep this trial and try the larger step.
-          z_saved.swap(z_trial);
-          f_saved.swap(f_trial);
-          dzbar_saved.swap(dzbar);
-          saved_lambda = lambda;
-          saved_theta = theta;
-          saved_mu_prime = mu_prime;
-          saved_norm_dzbar = norm_dzbar;
-          have_saved = true;
+          Save(&saved);  // keep this trial and try the larger step
           ++retries;
           ++summary.larger_step_retries;
           lambda = larger;
@@ -751,40 +754,45 @@ NewtonSummary NewtonSolver::Solve(NonlinearSystem& system, double* z_out) {
       }
       ++summary.rejected_trials;
       rejected = std::min(rejected, lambda);
-      if (log && opt.print_level >= 2) {
-        // Where the trial is least linear: the largest scaled |dZbar - (1 - lambda) dZ| (mu's deviation).
-        int worst = 0;
-        double worst_deviation = -1.0;
-        for (int i = 0; i < n; ++i) {
-          const double d = std::fabs(dzbar[i] - (1.0 - lambda) * dz[i]) / weight[i];
-          if (d > worst_deviation) {
-            worst_deviation = d;
-            worst = i;
-          }
-        }
-        PrintTrial(*log, lambda, theta, bound, mu_prime, "rejected",
-                   "least linear at " + SafeUnknownName(system, worst) + ": scaled deviation " +
-                       FormatDouble(worst_deviation) + ", scaled correction " + FormatDouble(dz[worst] / weight[worst]));
-      }
-      if (have_saved) {
-        restore_saved();
+      if (log && opt.print_level >= 2) PrintRejected(bound);
+      if (saved.have) {
+        Restore(saved);
         break;
       }
       // A NaN mu' (from an overflowing correction) must not jump straight to lambda_min, and nor
       // may a mu' far below lambda: one strongly non-linear component (a barrier's tan) makes the
       // a-posteriori estimate tiny although a step a tenth as long passes the test.
-      if (!reduce(std::isnan(mu_prime) ? 0.5 * lambda
-                                       : std::max(std::min(mu_prime, 0.5 * lambda), opt.min_reduction * lambda))) {
-        if (at_roundoff_level()) return finish_at_roundoff_level();
-        write_back();
-        return finish(NewtonStatus::kDampingTooSmall,
-                      "damping factor reached lambda_min " + FormatDouble(opt.lambda_min) + " at iteration " +
-                          std::to_string(k) + " without passing the monotonicity test (contraction " +
-                          FormatDouble(theta) + "); the problem may have no solution near this start");
+      if (!Reduce(std::isnan(mu_prime) ? 0.5 * lambda : std::max(std::min(mu_prime, 0.5 * lambda), opt.min_reduction * lambda))) {
+        if (AtRoundoffLevel()) return FinishAtRoundoffLevel(k);
+        return Fail(NewtonStatus::kDampingTooSmall,
+                    "damping factor reached lambda_min " + FormatDouble(opt.lambda_min) + " at iteration " + std::to_string(k) +
+                        " without passing the monotonicity test (contraction " + FormatDouble(theta) +
+                        "); the problem may have no solution near this start");
       }
     }
+    record->trials = trials;
+    return true;
+  }
 
-    // ---- Accept Z^{k+1}.
+  // The trace of a rejected trial: where it is least linear, the largest scaled
+  // |dZbar - (1 - lambda) dZ| (mu's deviation).
+  void PrintRejected(double bound) {
+    int worst = 0;
+    double worst_deviation = -1.0;
+    for (int i = 0; i < n; ++i) {
+      const double d = std::fabs(dzbar[i] - (1.0 - lambda) * dz[i]) / weight[i];
+      if (d > worst_deviation) {
+        worst_deviation = d;
+        worst = i;
+      }
+    }
+    PrintTrial(*log, lambda, theta, bound, mu_prime, "rejected",
+               "least linear at " + SafeUnknownName(system, worst) + ": scaled deviation " + FormatDouble(worst_deviation) +
+                   ", scaled correction " + FormatDouble(dz[worst] / weight[worst]));
+  }
+
+  // ---- Accept Z^{k+1}.
+  void Accept(NewtonIterationRecord* record) {
     z_previous.swap(z);
     z.swap(z_trial);
     f.swap(f_trial);
@@ -797,63 +805,77 @@ NewtonSummary NewtonSolver::Solve(NonlinearSystem& system, double* z_out) {
     summary.final_scaled_residual = ScaledResidual(f, row_scale);
 
     const double strict_bound = opt.restricted ? 1.0 - 0.25 * lambda : 1.0 - 0.5 * lambda;
-    record.relaxed = theta > strict_bound;
-    consecutive_relaxed = record.relaxed ? consecutive_relaxed + 1 : 0;
-    record.damping = lambda;
-    record.contraction = theta;
-    record.corrected_damping = mu_prime;
-    record.simplified_correction = norm_dzbar;
-    record.trials = trials;
-    record.time = SecondsSince(start);
-    summary.history.push_back(record);
+    record->relaxed = theta > strict_bound;
+    consecutive_relaxed = record->relaxed ? consecutive_relaxed + 1 : 0;
+    record->damping = lambda;
+    record->contraction = theta;
+    record->corrected_damping = mu_prime;
+    record->simplified_correction = norm_dzbar;
+    record->time = SecondsSince(start);
+    summary.history.push_back(*record);
     if (opt.record_iterates) summary.iterates.push_back(z);
-    if (log) PrintRow(*log, record);
-
-    // ---- Step 6: converged after a full step with a small simplified correction.
-    if (lambda == 1.0 && norm_dzbar <= opt.tolerance) {
-      if (opt.apply_final_correction) {
-        for (int i = 0; i < n; ++i) z_trial[i] = z[i] + dzbar[i];
-        {
-          ScopedTimer timer(&summary.timings.evaluation);
-          evaluation = EvaluateResidual(system, z_trial, &f_trial, &message);
-          ++summary.residual_evaluations;
-        }
-        if (evaluation == Evaluation::kOk) {
-          z.swap(z_trial);
-          f.swap(f_trial);
-          summary.final_scaled_residual = ScaledResidual(f, row_scale);
-          if (opt.record_iterates) summary.iterates.back() = z;
-        }
-      }
-      write_back();
-      return finish(NewtonStatus::kConverged, "");
-    }
-
-    if (opt.iteration_callback) {
-      bool keep_going = true;
-      std::string stop_reason = "stopped by the iteration callback after iteration " + std::to_string(k);
-      try {
-        keep_going = opt.iteration_callback(record);
-      } catch (const std::exception& e) {
-        keep_going = false;
-        stop_reason = std::string("the iteration callback threw: ") + e.what();
-      } catch (...) {
-        keep_going = false;
-        stop_reason = "the iteration callback threw an unknown exception";
-      }
-      if (!keep_going) {
-        write_back();
-        return finish(NewtonStatus::kInterrupted, stop_reason);
-      }
-    }
+    if (log) PrintRow(*log, *record);
   }
 
-  write_back();
-  return finish(NewtonStatus::kIterationLimit,
-                "no convergence in " + std::to_string(opt.max_iterations) + " iterations (scaled correction " +
-                    FormatDouble(summary.final_scaled_correction) + ", tolerance " + FormatDouble(opt.tolerance) +
-                    ")");
-}
+  NewtonSummary ConvergedAfterStep() {
+    if (opt.apply_final_correction) {
+      for (int i = 0; i < n; ++i) z_trial[i] = z[i] + dzbar[i];
+      if (EvaluateAt(z_trial, &f_trial)) {
+        z.swap(z_trial);
+        f.swap(f_trial);
+        summary.final_scaled_residual = ScaledResidual(f, row_scale);
+        if (opt.record_iterates) summary.iterates.back() = z;
+      }
+    }
+    Fail(NewtonStatus::kConverged, "");
+    return summary;
+  }
+
+  // NewtonOptions::iteration_callback: false (after Finish) when it asks to stop or throws.
+  bool AskCallback(int k, const NewtonIterationRecord& record) {
+    if (!opt.iteration_callback) return true;
+    bool keep_going = true;
+    std::string stop_reason = "stopped by the iteration callback after iteration " + std::to_string(k);
+    try {
+      keep_going = opt.iteration_callback(record);
+    } catch (const std::exception& e) {
+      keep_going = false;
+      stop_reason = std::string("the iteration callback threw: ") + e.what();
+    } catch (...) {
+      keep_going = false;
+      stop_reason = "the iteration callback threw an unknown exception";
+    }
+    return keep_going || Fail(NewtonStatus::kInterrupted, stop_reason);
+  }
+
+  NewtonSolver& solver_;
+  const NewtonOptions& opt;
+  NonlinearSystem& system;
+  double* z_out;
+  const Clock::time_point start;
+  std::ostream* log;
+  NewtonSummary summary;
+  LinearSolverStatistics statistics_before;
+  LinearSolver* linear = nullptr;
+  const SparsePattern* pattern = nullptr;
+  int n = 0;
+
+  std::vector<double> threshold, group_max;
+  std::vector<int> group;
+  std::vector<double> z, f, f_trial, values, row_scale, weight, dz, dzbar, z_trial, z_previous, dz_previous, dzbar_previous;
+  std::vector<double> z_saved, f_saved, dzbar_saved;
+  std::string message;
+  Evaluation evaluation = Evaluation::kOk;
+
+  // The current iteration: ||dZ||, the damping and its test, and the previous step's for the
+  // prediction.
+  double norm_dz = 0.0, lambda = 1.0, acceptance = 1.0, theta = kNaN, mu_prime = kNaN, norm_dzbar = kNaN;
+  bool have_previous = false;
+  double lambda_previous = 1.0;
+  int consecutive_relaxed = 0;  // steps in a row accepted only by the relaxed test
+};
+
+NewtonSummary NewtonSolver::Solve(NonlinearSystem& system, double* z_out) { return Run(*this, system, z_out).Solve(); }
 
 NewtonSummary SolveNewton(const NewtonOptions& options, NonlinearSystem& system, std::vector<double>* z) {
   NewtonSolver solver(options);

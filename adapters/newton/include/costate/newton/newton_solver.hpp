@@ -235,6 +235,8 @@ class NewtonSolver {
   LinearSolver* linear_solver() { return linear_solver_.get(); }
 
  private:
+  // One Solve (newton_solver.cpp): its workspace and the steps of an iteration.
+  class Run;
   NewtonOptions options_;
   std::unique_ptr<LinearSolver> linear_solver_;
   bool linear_solver_given_ = false;
