@@ -580,13 +580,315 @@ void CheckConstraintModes(const Reader& reader, const Ocp& ocp, const Independen
 
 namespace {
 
-Ocp ParseModelSections(const std::string& path) {
+// Reads a model file section by section into an Ocp (ParseModel). The sections share the symbol
+// tables, the states' layout and what the boundary section decides for the guess, so they are the
+// methods of one parser object.
+class ModelParser {
+ public:
+  explicit ModelParser(const std::string& path) : path(path), reader(path) {}
+
+  Ocp Parse() {
+    ReadHeader();
+    ReadDataFunctions();
+    ReadStatesAndControls();
+    ReadDefinitions();
+    ReadDynamics();
+    ReadCost();
+    ReadControlBounds();
+    ReadPathConstraints();
+    ReadBoundary();
+    ReadGuess();
+    Rescale();
+    CheckContinuation();
+    return std::move(ocp);
+  }
+
+ private:
+  void ReadHeader();
+  void ReadDataFunctions();
+  void ReadStatesAndControls();
+  void ReadDefinitions();
+  void ReadDynamics();
+  void ReadCost();
+  void ReadControlBounds();
+  void ReadPathConstraints();
+  void ReadBoundary();
+  void ReadGuess();
+  void Rescale();
+  void CheckContinuation();
+
+  GiNaC::realsymbol AddConstant(const YAML::Node& node, const std::string& name, double value, int kind);
+  ex ParseWith(const GiNaC::symtab& syms, const YAML::Node& node, const std::string& what);
+  ex Parse(const YAML::Node& node, const std::string& what) { return ParseWith(table, node, what); }
+  static int DependsOnAny(const ex& e, const std::vector<GiNaC::realsymbol>& syms);
+  ex AtEnd(const ex& q, const std::vector<GiNaC::realsymbol>& at, const std::vector<GiNaC::realsymbol>& data_at, const ex& z_end);
+  ex Endpoint(const char* key, const std::vector<GiNaC::realsymbol>& at, const std::vector<GiNaC::realsymbol>& data_at, const ex& z_end);
+  int StateIndex(const YAML::Node& node, const std::string& name, const std::string& where);
+  GiNaC::realsymbol ImplicitParam(const std::string& name);
+  void MapIndependentEnd(const std::string& key, const YAML::Node& end, const std::vector<std::optional<YAML::Node>>& given_theta, const std::vector<std::optional<YAML::Node>>& given_omega, std::vector<ex>& L, std::vector<ex>& fixed, std::vector<bool>& has_fixed, std::vector<bool>& nodes);
+  std::vector<bool> ReadEnd(const char* key, std::vector<ex>& L, std::vector<ex>& fixed, std::vector<bool>& has_fixed);
+  ex StraightLine(bool fi, const ex& initial, bool ff, const ex& final_value);
+  void ReadGuessEntries(const char* key, const std::vector<std::string>& names, std::vector<ex>& out);
+  // Adapters for the section readers outside the class (LagrangeEquations, ReadIndependent).
+  const ConstantAdder constant_adder = [this](const YAML::Node& node, const std::string& name, double value, int kind) {
+    return AddConstant(node, name, value, kind);
+  };
+  const ExpressionParser parser = [this](const YAML::Node& node, const std::string& what) { return Parse(node, what); };
+  const TableParser table_parser = [this](const GiNaC::symtab& syms, const YAML::Node& node, const std::string& what) {
+    return ParseWith(syms, node, what);
+  };
+
+  struct ControlPenalty { int control; std::string family; ex a, b, eps, tol, P; };
+  struct EndGuess {
+    int param;
+    int coordinate;  // index into independent.names
+    bool rate;
+    bool at_final;
+  };
+
+  const std::string path;
+  Reader reader;
   Ocp ocp;
+  YAML::Node root, domain, lagrangian, cost, bnode, guess;
+  GiNaC::symtab table;           // every symbol of the model's expressions
+  GiNaC::symtab boundary_table;  // constants and boundary parameters only
+  GiNaC::symtab guess_table;     // constants and the independent variable
+  GiNaC::prototype_table functions;
+  std::optional<Expander> expander;
+  std::string free_name;  // of a free final value
+  std::map<std::string, int> data_index;
+  std::vector<std::pair<int, int>> mechanical;  // (coordinate, rate) state indices of `lagrangian:`
+  int n = 0;       // states, the free final value included
+  int n_user = 0;  // states of the model file
+  std::vector<ex> holonomic;  // the constraints Phi_c(q) of `lagrangian:`
+  Independent independent;
+  ex lagrange = 0, penalty = 0;
+  ex state_penalty = 0;  // the path constraints' penalties that involve no control (constraints_at_ends)
+  ex ends_length = 0;
+  std::vector<ControlPenalty> control_penalties;
+  // The boundary section's parameters and fixed values, for the guess.
+  int r_named = 0;
+  std::vector<ex> param_guess_named;
+  std::vector<bool> cyclic;
+  // Maps free of rho, for the default guess; an ex() is 0, so which states have one is kept apart
+  // (a state fixed at 0 once counted as not fixed, and its guess lost the straight line).
+  std::vector<ex> fixed_initial, fixed_final;
+  std::vector<bool> has_fixed_initial, has_fixed_final;
+  std::vector<EndGuess> independent_guesses;
+  // The independent coordinates' values fixed at [initial, final] (for the default guess); which are
+  // fixed is kept apart, as for the states, since an ex() is 0.
+  std::vector<std::vector<ex>> independent_fixed;
+  std::vector<std::vector<bool>> independent_has_fixed;
+};
+
+GiNaC::realsymbol ModelParser::AddConstant(const YAML::Node& node, const std::string& name, double value, int kind) {
+  reader.Declare(node, name, kind == COSTATE_CONSTANT_USER ? "constant" : "generated constant");
+  ocp.constant_names.push_back(name);
+  ocp.constant_defaults.push_back(value);
+  ocp.constant_kinds.push_back(kind);
+  ocp.c.emplace_back(name);
+  table[name] = ocp.c.back();
+  return ocp.c.back();
+}
+
+ex ModelParser::ParseWith(const GiNaC::symtab& syms, const YAML::Node& node, const std::string& what) {
+  if (!node.IsScalar()) reader.Fail(node, what + " must be an expression");
+  std::string text = node.Scalar();
+  if (text.find_first_not_of(" \t\n") == std::string::npos) reader.Fail(node, what + " is empty");
+  for (const char* f : {"max", "min"}) {  // GiNaC's parser gives a misleading message for these
+    for (size_t pos = text.find(f); pos != std::string::npos; pos = text.find(f, pos + 1)) {
+      bool starts = pos == 0 || !(std::isalnum(static_cast<unsigned char>(text[pos - 1])) || text[pos - 1] == '_');
+      size_t after = text.find_first_not_of(" \t", pos + 3);
+      if (starts && after != std::string::npos && text[after] == '(')
+        reader.Fail(node, std::string("'") + f + "' is not differentiable; use the regularised r" + f + "(a, b, h) in " + what);
+    }
+  }
+  expander->data_allowed = syms.count(ocp.independent) > 0;
+  ex e;
+  try {
+    GiNaC::parser p(syms, true, functions);
+    e = p(text);
+  } catch (const GiNaC::parse_error& err) {
+    const std::string msg = err.what();
+    for (const char* f : {"max", "min"})
+      if (msg.find(std::string("no function \"") + f + "\"") != std::string::npos)
+        reader.Fail(node, std::string("'") + f + "' is not differentiable; use the regularised r" + f + "(a, b, h) in " + what);
+    reader.Fail(node, "cannot parse " + what + ": " + CleanGinacMessage(msg));
+  } catch (const std::invalid_argument& err) {
+    std::string msg = err.what();
+    auto q1 = msg.find('"'), q2 = msg.rfind('"');
+    if (msg.find("not found") != std::string::npos && q1 != std::string::npos && q2 > q1) {
+      std::string sym = msg.substr(q1 + 1, q2 - q1 - 1);
+      std::vector<std::string> known;
+      for (const auto& kv : syms) known.push_back(kv.first);
+      reader.Fail(node, "unknown symbol '" + sym + "' in " + what + DidYouMean(sym, known));
+    }
+    reader.Fail(node, "cannot parse " + what + ": " + CleanGinacMessage(msg));
+  } catch (const std::exception& err) {
+    reader.Fail(node, "cannot parse " + what + ": " + CleanGinacMessage(err.what()));
+  }
+  ex expanded = expander->Expand(e, node, what);
+  for (auto it = expanded.preorder_begin(); it != expanded.preorder_end(); ++it)
+    if (GiNaC::is_a<numeric>(*it) && !GiNaC::ex_to<numeric>(*it).is_real())
+      reader.Fail(node, what + " is complex (sqrt or log of a negative number?)");
+  return expanded;
+}
+
+int ModelParser::DependsOnAny(const ex& e, const std::vector<GiNaC::realsymbol>& syms) {
+  for (size_t i = 0; i < syms.size(); ++i)
+    if (e.has(syms[i])) return static_cast<int>(i);
+  return -1;
+}
+
+ex ModelParser::AtEnd(const ex& q, const std::vector<GiNaC::realsymbol>& at, const std::vector<GiNaC::realsymbol>& data_at, const ex& z_end) {
+  exmap to_end;
+  for (int i = 0; i < n; ++i) to_end[ocp.x[i]] = at[i];
+  for (size_t k = 0; k < ocp.d.size(); ++k) to_end[ocp.d[k]] = data_at[k];
+  to_end[expander->z_original] = z_end;
+  return q.subs(to_end);
+}
+
+ex ModelParser::Endpoint(const char* key, const std::vector<GiNaC::realsymbol>& at, const std::vector<GiNaC::realsymbol>& data_at, const ex& z_end) {
+  ex ends = ends_length.is_zero() ? ex(0) : ends_length * AtEnd(state_penalty, at, data_at, z_end);
+  if (!cost[key]) return ends;
+  ex q = Parse(cost[key], std::string("the ") + key + " cost");
+  int j = DependsOnAny(q, ocp.u);
+  if (j >= 0) reader.Fail(cost[key], std::string("the ") + key + " cost depends on the control '" + ocp.control_names[j] + "'");
+  if (DependsOnAny(q, ocp.xdot) >= 0) reader.Fail(cost[key], std::string("the ") + key + " cost cannot contain der()");
+  return AtEnd(q, at, data_at, z_end) + ends;
+}
+
+int ModelParser::StateIndex(const YAML::Node& node, const std::string& name, const std::string& where) {
+  auto pos = std::find(ocp.state_names.begin(), ocp.state_names.end(), name);
+  if (pos == ocp.state_names.end())
+    reader.Fail(node, "'" + name + "' in " + where + " is not a state" + DidYouMean(name, ocp.state_names));
+  return static_cast<int>(pos - ocp.state_names.begin());
+}
+
+GiNaC::realsymbol ModelParser::ImplicitParam(const std::string& name) {
+  ocp.param_names.push_back(name);
+  ocp.rho.emplace_back(name);
+  ocp.param_switch.push_back(-1);
+  ocp.param_switch_value.push_back(0);
+  return ocp.rho.back();
+}
+
+void ModelParser::MapIndependentEnd(const std::string& key, const YAML::Node& end, const std::vector<std::optional<YAML::Node>>& given_theta, const std::vector<std::optional<YAML::Node>>& given_omega, std::vector<ex>& L, std::vector<ex>& fixed, std::vector<bool>& has_fixed, std::vector<bool>& nodes) {
+  const bool at_final = key == "final";
+  for (const auto& [q, v] : mechanical)
+    if (nodes[q] || nodes[v] || cyclic[q] || cyclic[v])
+      reader.Fail(end, "the " + key + " end gives the independent coordinates and also the generalised " +
+                           (nodes[q] || cyclic[q] ? "coordinate '" + ocp.state_names[q] : "rate '" + ocp.state_names[v]) +
+                           "'" + (cyclic[q] || cyclic[v] ? " (cyclic)" : "") + ": give the mechanism's state one way");
+  const size_t d = independent.names.size(), nc = holonomic.size();
+  std::vector<ex> th(d), om(d), mu(nc, 0), nu(nc, 0);
+  for (size_t j = 0; j < d; ++j)
+    for (const bool rate : {false, true}) {
+      const std::optional<YAML::Node>& value = rate ? given_omega[j] : given_theta[j];
+      const std::string& name = rate ? independent.rate_names[j] : independent.names[j];
+      ex& out = rate ? om[j] : th[j];
+      if (value) {
+        out = ParseWith(boundary_table, *value, "the " + key + " value of '" + name + "'");
+        if (!rate && DependsOnAny(out, ocp.rho) < 0) {
+          independent_fixed[at_final][j] = out;
+          independent_has_fixed[at_final][j] = true;
+        }
+      } else {
+        out = ImplicitParam(name + "_" + key);
+        independent_guesses.push_back({ocp.r() - 1, static_cast<int>(j), rate, at_final});
+      }
+    }
+  for (size_t c = 0; at_final && c < nc; ++c) {
+    mu[c] = ImplicitParam("constraint" + std::to_string(c + 1) + "_final");
+    nu[c] = ImplicitParam("constraint" + std::to_string(c + 1) + "_rate_final");
+  }
+  independent.Map(ocp, th, om, mu, nu, L);
+  for (const auto& [q, v] : mechanical)
+    for (const int i : {q, v}) {
+      nodes[i] = true;
+      if (DependsOnAny(L[i], ocp.rho) < 0) {
+        fixed[i] = L[i];
+        has_fixed[i] = true;
+      }
+    }
+}
+
+std::vector<bool> ModelParser::ReadEnd(const char* key, std::vector<ex>& L, std::vector<ex>& fixed, std::vector<bool>& has_fixed) {
+  std::vector<bool> nodes(n, false);  // which states this end gives
+  if (!bnode || !bnode[key]) return nodes;
+  YAML::Node end = bnode[key];
+  if (!end.IsMap()) reader.Fail(end, std::string("'") + key + "' must be a mapping state: value");
+  std::vector<std::optional<YAML::Node>> given_theta(independent.names.size()), given_omega(independent.names.size());
+  bool any_independent = false;
+  for (auto it = end.begin(); it != end.end(); ++it) {
+    std::string name = it->first.as<std::string>();
+    bool is_rate = false;
+    if (const int j = independent.IndexOf(name, &is_rate); j >= 0) {
+      if (it->second.IsMap()) reader.Fail(it->second, "an independent coordinate or rate takes a value (an expression), not a switchable condition");
+      std::optional<YAML::Node>& slot = is_rate ? given_omega[j] : given_theta[j];
+      if (slot) reader.Fail(it->first, "'" + name + "' is given twice at the " + key + " end");
+      slot.emplace(it->second);
+      any_independent = true;
+      continue;
+    }
+    int i = StateIndex(it->first, name, std::string("'") + key + "'");
+    if (cyclic[i]) reader.Fail(it->first, "state '" + name + "' is cyclic and cannot also be given at the " + key + " end");
+    if (nodes[i]) reader.Fail(it->first, "state '" + name + "' is given twice at the " + key + " end");
+    nodes[i] = true;
+    YAML::Node value = it->second;
+    if (value.IsMap()) {  // switchable: {value: expr, switch: NAME, default: fixed|free}
+      if (!value["value"] || !value["switch"])
+        reader.Fail(value, "a switchable condition is written {value: EXPR, switch: NAME, default: fixed|free}");
+      std::string sw = reader.Scalar(value["switch"], "switch");
+      std::string def = value["default"] ? reader.Scalar(value["default"], "default") : "fixed";
+      if (def != "fixed" && def != "free") reader.Fail(value["default"], "the default of a switch is 'fixed' or 'free'");
+      ex target = ParseWith(boundary_table, value["value"], "the " + std::string(key) + " value of '" + name + "'");
+      AddConstant(value["switch"], sw, def == "fixed" ? 1.0 : 0.0, COSTATE_CONSTANT_SWITCH);
+      boundary_table[sw] = ocp.c.back();
+      L[i] = ImplicitParam(name + "_" + key);
+      ocp.param_switch.back() = static_cast<int>(ocp.c.size()) - 1;
+      ocp.param_switch_value.back() = target;
+      fixed[i] = target;
+      has_fixed[i] = true;
+    } else {
+      L[i] = ParseWith(boundary_table, value, "the " + std::string(key) + " value of '" + name + "'");
+      if (DependsOnAny(L[i], ocp.rho) < 0) {
+        fixed[i] = L[i];
+        has_fixed[i] = true;
+      }
+    }
+  }
+  if (any_independent) MapIndependentEnd(key, end, given_theta, given_omega, L, fixed, has_fixed, nodes);
+  return nodes;
+}
+
+ex ModelParser::StraightLine(bool fi, const ex& initial, bool ff, const ex& final_value) {
+  const ex frac = (expander->z_original - ocp.z_initial) / (ocp.ZFinal() - ocp.z_initial);
+  if (fi && ff) return initial + (final_value - initial) * frac;
+  return fi ? initial : ff ? final_value : ex(0);
+}
+
+void ModelParser::ReadGuessEntries(const char* key, const std::vector<std::string>& names, std::vector<ex>& out) {
+  if (!guess || !guess[key]) return;
+  YAML::Node g = guess[key];
+  if (!g.IsMap()) reader.Fail(g, std::string("'guess: ") + key + "' must be a mapping name: expression");
+  for (auto it = g.begin(); it != g.end(); ++it) {
+    std::string name = it->first.as<std::string>();
+    bool is_rate = false;
+    if (std::string(key) == "states" && independent.IndexOf(name, &is_rate) >= 0) continue;  // IndependentGuess
+    auto pos = std::find(names.begin(), names.end(), name);
+    if (pos == names.end())
+      reader.Fail(it->first, "'" + name + "' in 'guess: " + key + "' is not one of the " + key + DidYouMean(name, names));
+    out[pos - names.begin()] = ParseWith(guess_table, it->second, std::string("the guess of '") + name + "'");
+  }
+}
+
+// The name, the independent variable, the constants and the domain.
+void ModelParser::ReadHeader() {
   ocp.file = path;
   ocp.z = GiNaC::realsymbol("z");
   ocp.hash = ModelHash(path);
-  Reader reader(path);
-  YAML::Node root = reader.Load();
+  root = reader.Load();
 
   ocp.name = reader.Scalar(reader.Required(root, "name", root), "name");
   {
@@ -597,33 +899,22 @@ Ocp ParseModelSections(const std::string& path) {
   ocp.independent = root["independent"] ? reader.Scalar(root["independent"], "independent") : "t";
   reader.Declare(root["independent"] ? root["independent"] : root, ocp.independent, "independent variable");
 
-  GiNaC::symtab table;
   table["pi"] = GiNaC::Pi;
   table["Pi"] = GiNaC::Pi;
 
   // ---- constants (run-time inputs of the plugin) ----
-  auto add_constant = [&](const YAML::Node& node, const std::string& name, double value, int kind) {
-    reader.Declare(node, name, kind == COSTATE_CONSTANT_USER ? "constant" : "generated constant");
-    ocp.constant_names.push_back(name);
-    ocp.constant_defaults.push_back(value);
-    ocp.constant_kinds.push_back(kind);
-    ocp.c.emplace_back(name);
-    table[name] = ocp.c.back();
-    return ocp.c.back();
-  };
   if (YAML::Node cs = root["constants"]) {
     if (!cs.IsMap()) reader.Fail(cs, "'constants' must be a mapping name: value");
     for (auto it = cs.begin(); it != cs.end(); ++it) {
       std::string name = it->first.as<std::string>();
-      add_constant(it->first, name, reader.Number(it->second, "constant '" + name + "'"), COSTATE_CONSTANT_USER);
+      AddConstant(it->first, name, reader.Number(it->second, "constant '" + name + "'"), COSTATE_CONSTANT_USER);
     }
   }
 
   // ---- domain ----
-  YAML::Node domain = reader.Required(root, "domain", root);
+  domain = reader.Required(root, "domain", root);
   if (!domain.IsSequence() || domain.size() != 2) reader.Fail(domain, "'domain' must be [initial, final]");
   ocp.z_initial = reader.Number(domain[0], "the initial value of the domain");
-  std::string free_name;
   if (domain[1].IsMap()) {
     YAML::Node f = domain[1];
     if (!f["free"]) reader.Fail(f, "a free final value is written {free: NAME, guess: VALUE}");
@@ -645,9 +936,11 @@ Ocp ParseModelSections(const std::string& path) {
     ocp.z_final = reader.Number(domain[1], "the final value of the domain");
   }
   if (!(ocp.z_final > ocp.z_initial)) reader.Fail(domain, "the domain must have final > initial");
+}
 
+// The data functions (tables given at run time).
+void ModelParser::ReadDataFunctions() {
   // ---- data functions ----
-  std::map<std::string, int> data_index;
   if (YAML::Node ds = root["data"]) {
     std::vector<std::pair<YAML::Node, std::string>> names;
     if (ds.IsSequence())
@@ -667,7 +960,10 @@ Ocp ParseModelSections(const std::string& path) {
       ocp.dN.emplace_back(name + "_N");
     }
   }
+}
 
+// The states (and the coordinates and rates of `lagrangian:`), the controls, their symbols and the parser's functions.
+void ModelParser::ReadStatesAndControls() {
   // ---- states and controls ----
   auto read_names = [&](const YAML::Node& list, const std::string& kind) {
     std::vector<std::pair<YAML::Node, std::string>> out;
@@ -675,7 +971,7 @@ Ocp ParseModelSections(const std::string& path) {
     for (const auto& n : list) out.push_back({n, reader.Scalar(n, "a " + kind + " name")});
     return out;
   };
-  YAML::Node lagrangian = root["lagrangian"];
+  lagrangian = root["lagrangian"];
   YAML::Node states_node = lagrangian && !root["states"] ? root : reader.Required(root, "states", root);
   if (root["states"])
     for (auto& [node, name] : read_names(states_node, "state")) {
@@ -683,7 +979,6 @@ Ocp ParseModelSections(const std::string& path) {
       ocp.state_names.push_back(name);
     }
   // Generalised coordinates of a `lagrangian:` section, each with its rate as a state (q' = qdot).
-  std::vector<std::pair<int, int>> mechanical;  // (coordinate, rate) state indices
   if (lagrangian) {
     if (!lagrangian.IsMap() || !lagrangian["coordinates"])
       reader.Fail(lagrangian, "'lagrangian' needs coordinates: (a list of names, or a mapping coordinate: rate), kinetic:, and optionally potential:, forces:, constraints:, penalty:, independent:");
@@ -720,7 +1015,7 @@ Ocp ParseModelSections(const std::string& path) {
       reader.Declare(node, name, "control");
       ocp.control_names.push_back(name);
     }
-  const int n = static_cast<int>(ocp.state_names.size());
+  n = static_cast<int>(ocp.state_names.size());
   for (const auto& s : ocp.state_names) {
     ocp.x.emplace_back(s);
     ocp.lambda.emplace_back("lambda_" + s);
@@ -734,93 +1029,47 @@ Ocp ParseModelSections(const std::string& path) {
   for (const auto& s : ocp.state_names) ocp.v.emplace_back("v_lambda_" + s);
   for (const auto& s : ocp.control_names) ocp.u.emplace_back(s);
 
-  Expander expander(reader, ocp, data_index);
-  expander.z_original = GiNaC::realsymbol(ocp.independent);
-  table[ocp.independent] = expander.z_original;
+  expander.emplace(reader, ocp, data_index);
+  expander->z_original = GiNaC::realsymbol(ocp.independent);
+  table[ocp.independent] = expander->z_original;
   for (int i = 0; i < n; ++i) table[ocp.state_names[i]] = ocp.x[i];
   for (int j = 0; j < ocp.m(); ++j) table[ocp.control_names[j]] = ocp.u[j];
 
-  GiNaC::prototype_table functions = GiNaC::get_default_reader();
+  functions = GiNaC::get_default_reader();
   functions[GiNaC::prototype("der", 1)] = EncodeSerial(RegisteredFunction("der", 1));
   for (const auto& f : kRegularised)
     functions[GiNaC::prototype(f.name, f.nargs)] = EncodeSerial(RegisteredFunction(f.name, f.nargs));
   for (const auto& dname : ocp.data_names)
     functions[GiNaC::prototype(dname, 1)] = EncodeSerial(RegisteredFunction(dname, 1));
+}
 
-  // Parses one expression node against a symbol table.
-  auto parse_with = [&](const GiNaC::symtab& syms, const YAML::Node& node, const std::string& what) -> ex {
-    if (!node.IsScalar()) reader.Fail(node, what + " must be an expression");
-    std::string text = node.Scalar();
-    if (text.find_first_not_of(" \t\n") == std::string::npos) reader.Fail(node, what + " is empty");
-    for (const char* f : {"max", "min"}) {  // GiNaC's parser gives a misleading message for these
-      for (size_t pos = text.find(f); pos != std::string::npos; pos = text.find(f, pos + 1)) {
-        bool starts = pos == 0 || !(std::isalnum(static_cast<unsigned char>(text[pos - 1])) || text[pos - 1] == '_');
-        size_t after = text.find_first_not_of(" \t", pos + 3);
-        if (starts && after != std::string::npos && text[after] == '(')
-          reader.Fail(node, std::string("'") + f + "' is not differentiable; use the regularised r" + f + "(a, b, h) in " + what);
-      }
-    }
-    expander.data_allowed = syms.count(ocp.independent) > 0;
-    ex e;
-    try {
-      GiNaC::parser p(syms, true, functions);
-      e = p(text);
-    } catch (const GiNaC::parse_error& err) {
-      const std::string msg = err.what();
-      for (const char* f : {"max", "min"})
-        if (msg.find(std::string("no function \"") + f + "\"") != std::string::npos)
-          reader.Fail(node, std::string("'") + f + "' is not differentiable; use the regularised r" + f + "(a, b, h) in " + what);
-      reader.Fail(node, "cannot parse " + what + ": " + CleanGinacMessage(msg));
-    } catch (const std::invalid_argument& err) {
-      std::string msg = err.what();
-      auto q1 = msg.find('"'), q2 = msg.rfind('"');
-      if (msg.find("not found") != std::string::npos && q1 != std::string::npos && q2 > q1) {
-        std::string sym = msg.substr(q1 + 1, q2 - q1 - 1);
-        std::vector<std::string> known;
-        for (const auto& kv : syms) known.push_back(kv.first);
-        reader.Fail(node, "unknown symbol '" + sym + "' in " + what + DidYouMean(sym, known));
-      }
-      reader.Fail(node, "cannot parse " + what + ": " + CleanGinacMessage(msg));
-    } catch (const std::exception& err) {
-      reader.Fail(node, "cannot parse " + what + ": " + CleanGinacMessage(err.what()));
-    }
-    ex expanded = expander.Expand(e, node, what);
-    for (auto it = expanded.preorder_begin(); it != expanded.preorder_end(); ++it)
-      if (GiNaC::is_a<numeric>(*it) && !GiNaC::ex_to<numeric>(*it).is_real())
-        reader.Fail(node, what + " is complex (sqrt or log of a negative number?)");
-    return expanded;
-  };
-  auto parse = [&](const YAML::Node& node, const std::string& what) { return parse_with(table, node, what); };
-  auto depends_on_any = [](const ex& e, const std::vector<GiNaC::realsymbol>& syms) -> int {
-    for (size_t i = 0; i < syms.size(); ++i)
-      if (e.has(syms[i])) return static_cast<int>(i);
-    return -1;
-  };
-
+// Definitions, inlined where used.
+void ModelParser::ReadDefinitions() {
   // ---- definitions (inlined where used) ----
   if (YAML::Node defs = root["definitions"]) {
     if (!defs.IsMap()) reader.Fail(defs, "'definitions' must be a mapping name: expression");
     for (auto it = defs.begin(); it != defs.end(); ++it) {
       std::string name = it->first.as<std::string>();
       reader.Declare(it->first, name, "definition");
-      table[name] = parse(it->second, "definition '" + name + "'");
+      table[name] = Parse(it->second, "definition '" + name + "'");
     }
   }
+}
 
+// The dynamics in the implicit form A(x) der(x) + b(x, u) = 0, from `ode:`, `implicit:` or `lagrangian:`.
+void ModelParser::ReadDynamics() {
   // ---- dynamics: residuals linear in der(x) -> A(x) der(x) + b(x, u) = 0 ----
-  const int n_user = ocp.free_final ? n - 1 : n;
+  n_user = ocp.free_final ? n - 1 : n;
   std::vector<bool> is_mechanical(n, false);
   for (const auto& [q, v] : mechanical) is_mechanical[q] = is_mechanical[v] = true;
   const int n_rest = n_user - 2 * static_cast<int>(mechanical.size());  // states of `dynamics:`
   std::vector<ex> residuals;
   std::vector<YAML::Node> residual_nodes;
   std::vector<std::string> residual_names;
-  std::vector<ex> holonomic;  // the constraints Phi_c(q) of `lagrangian:`
   if (lagrangian)
-    LagrangeEquations(reader, ocp, lagrangian, table, mechanical, add_constant, parse, expander, residuals,
+    LagrangeEquations(reader, ocp, lagrangian, table, mechanical, constant_adder, parser, *expander, residuals,
                       residual_nodes, residual_names, holonomic);
-  const Independent independent =
-      lagrangian ? ReadIndependent(reader, ocp, lagrangian, mechanical, holonomic, parse_with) : Independent{};
+  if (lagrangian) independent = ReadIndependent(reader, ocp, lagrangian, mechanical, holonomic, table_parser);
   YAML::Node dyn = root["dynamics"];
   if (!dyn && (n_rest > 0 || !lagrangian)) dyn = reader.Required(root, "dynamics", root);
   if (dyn && (!dyn.IsMap() || dyn.size() != 1 || !(dyn["ode"] || dyn["implicit"])))
@@ -844,8 +1093,8 @@ Ocp ParseModelSections(const std::string& path) {
         reader.Fail(it->first, "state '" + name + "' is a generalised coordinate or rate of 'lagrangian:' and has its equation there");
       if (seen[i]) reader.Fail(it->first, "state '" + name + "' has two equations in 'ode'");
       seen[i] = true;
-      ex f = parse(it->second, "the equation of '" + name + "'");
-      if (depends_on_any(f, ocp.xdot) >= 0)
+      ex f = Parse(it->second, "the equation of '" + name + "'");
+      if (DependsOnAny(f, ocp.xdot) >= 0)
         reader.Fail(it->second, "the right-hand side of '" + name + "' contains der(); use 'implicit:' for implicit dynamics");
       rhs[i] = f;
       nodes[i] = it->second;
@@ -864,7 +1113,7 @@ Ocp ParseModelSections(const std::string& path) {
       reader.Fail(imp, "'implicit' has " + std::to_string(imp.size()) + " residuals but the model has " +
                            std::to_string(n_rest) + " states" + (lagrangian ? " outside 'lagrangian:'" : ""));
     for (size_t k = 0; k < imp.size(); ++k) {
-      residuals.push_back(parse(imp[k], "implicit residual " + std::to_string(k + 1)));
+      residuals.push_back(Parse(imp[k], "implicit residual " + std::to_string(k + 1)));
       residual_nodes.push_back(imp[k]);
       residual_names.push_back("dynamics " + std::to_string(k + 1) + " (line " +
                                std::to_string(imp[k].Mark().line + 1) + ")");
@@ -881,18 +1130,18 @@ Ocp ParseModelSections(const std::string& path) {
     for (int j = 0; j < n; ++j) {
       if (!r.has(ocp.xdot[j])) continue;
       ex a = r.diff(ocp.xdot[j]);
-      if (depends_on_any(a, ocp.xdot) >= 0)
+      if (DependsOnAny(a, ocp.xdot) >= 0)
         reader.Fail(residual_nodes[i], "residual '" + residual_names[i] + "' is not linear in der(" +
                                            ocp.state_names[j] + "): the dynamics must be A(x) der(x) + b(x, u) = 0");
-      if (depends_on_any(a, ocp.u) >= 0)
+      if (DependsOnAny(a, ocp.u) >= 0)
         reader.Fail(residual_nodes[i], "the coefficient of der(" + ocp.state_names[j] + ") in residual '" +
                                            residual_names[i] + "' depends on a control: A may depend on the states only");
       // The discretisation carries A(x)^T lambda from node to node (method.md section 3); an A that
       // also varies with z would need the explicit rate d(A^T lambda)/dz in the costate equation.
       std::vector<GiNaC::realsymbol> z_and_data(ocp.d);
       z_and_data.insert(z_and_data.end(), ocp.dd.begin(), ocp.dd.end());
-      z_and_data.push_back(expander.z_original);
-      if (const int q = depends_on_any(a, z_and_data); q >= 0)
+      z_and_data.push_back(expander->z_original);
+      if (const int q = DependsOnAny(a, z_and_data); q >= 0)
         reader.Fail(residual_nodes[i], "the coefficient of der(" + ocp.state_names[j] + ") in residual '" +
                                            residual_names[i] + "' depends on " +
                                            (q == static_cast<int>(z_and_data.size()) - 1
@@ -912,11 +1161,12 @@ Ocp ParseModelSections(const std::string& path) {
   ocp.equation_names.clear();
   for (int j = 0; j < n; ++j) ocp.equation_names.push_back("costate " + ocp.state_names[j]);
   for (int i = 0; i < n_user; ++i) ocp.equation_names.push_back(residual_names[i]);
+}
 
+// The Lagrange cost and constraints_at_ends (the end costs are read by Endpoint, after the rescaling).
+void ModelParser::ReadCost() {
   // ---- cost ----
-  ex lagrange = 0, penalty = 0;
-  ex state_penalty = 0;  // the path constraints' penalties that involve no control (constraints_at_ends)
-  YAML::Node cost = root["cost"];
+  cost = root["cost"];
   if (!cost) reader.Fail(root, "missing section 'cost' (lagrange:, initial:, final:)");
   if (!cost.IsMap()) reader.Fail(cost, "'cost' must be a mapping with lagrange:, initial:, final:");
   for (auto it = cost.begin(); it != cost.end(); ++it) {
@@ -926,42 +1176,24 @@ Ocp ParseModelSections(const std::string& path) {
                                  DidYouMean(key, {"lagrange", "initial", "final", "constraints_at_ends"}));
   }
   if (cost["lagrange"]) {
-    lagrange = parse(cost["lagrange"], "the Lagrange cost");
-    if (depends_on_any(lagrange, ocp.xdot) >= 0) reader.Fail(cost["lagrange"], "the Lagrange cost cannot contain der()");
+    lagrange = Parse(cost["lagrange"], "the Lagrange cost");
+    if (DependsOnAny(lagrange, ocp.xdot) >= 0) reader.Fail(cost["lagrange"], "the Lagrange cost cannot contain der()");
   }
-  auto at_end = [&](const ex& q, const std::vector<GiNaC::realsymbol>& at, const std::vector<GiNaC::realsymbol>& data_at,
-                    const ex& z_end) -> ex {
-    exmap to_end;
-    for (int i = 0; i < n; ++i) to_end[ocp.x[i]] = at[i];
-    for (size_t k = 0; k < ocp.d.size(); ++k) to_end[ocp.d[k]] = data_at[k];
-    to_end[expander.z_original] = z_end;
-    return q.subs(to_end);
-  };
   // constraints_at_ends: LENGTH adds LENGTH times the state constraints' penalties at each end to
   // that end's cost. The integral of the penalties only sees the midpoints, so a free end state could
   // otherwise break every constraint at its node (the seed paper, section 3: the constraints must act
   // on the boundary values in the discretised problem).
-  ex ends_length = 0;
   if (cost["constraints_at_ends"]) {
-    ends_length = parse(cost["constraints_at_ends"], "constraints_at_ends");
-    bool constant = !ends_length.has(expander.z_original);
-    for (const auto* group : {&ocp.x, &ocp.u, &ocp.d}) constant = constant && depends_on_any(ends_length, *group) < 0;
+    ends_length = Parse(cost["constraints_at_ends"], "constraints_at_ends");
+    bool constant = !ends_length.has(expander->z_original);
+    for (const auto* group : {&ocp.x, &ocp.u, &ocp.d}) constant = constant && DependsOnAny(ends_length, *group) < 0;
     if (!constant) reader.Fail(cost["constraints_at_ends"], "constraints_at_ends is a length: a number or constants only");
   }
-  auto endpoint = [&](const char* key, const std::vector<GiNaC::realsymbol>& at, const std::vector<GiNaC::realsymbol>& data_at,
-                      const ex& z_end) -> ex {
-    ex ends = ends_length.is_zero() ? ex(0) : ends_length * at_end(state_penalty, at, data_at, z_end);
-    if (!cost[key]) return ends;
-    ex q = parse(cost[key], std::string("the ") + key + " cost");
-    int j = depends_on_any(q, ocp.u);
-    if (j >= 0) reader.Fail(cost[key], std::string("the ") + key + " cost depends on the control '" + ocp.control_names[j] + "'");
-    if (depends_on_any(q, ocp.xdot) >= 0) reader.Fail(cost[key], std::string("the ") + key + " cost cannot contain der()");
-    return at_end(q, at, data_at, z_end) + ends;
-  };
+}
 
+// Control bounds: penalties with a closed-form inverse of P'.
+void ModelParser::ReadControlBounds() {
   // ---- control bounds (penalties with a closed-form inverse of P') ----
-  struct ControlPenalty { int control; std::string family; ex a, b, eps, tol, P; };
-  std::vector<ControlPenalty> control_penalties;
   if (YAML::Node cb = root["controls_bounds"]) {
     if (!cb.IsMap()) reader.Fail(cb, "'controls_bounds' must be a mapping control: {min:, max:, penalty:, epsilon:, tolerance:}");
     for (auto it = cb.begin(); it != cb.end(); ++it) {
@@ -986,9 +1218,9 @@ Ocp ParseModelSections(const std::string& path) {
       if (p.family != "cos_log" && p.family != "quadratic")
         reader.Fail(spec["penalty"], "unknown penalty family '" + p.family + "' for a control bound" +
                                          DidYouMean(p.family, {"cos_log", "quadratic"}) + " (known: cos_log, quadratic)");
-      p.a = parse(spec["min"], "the lower bound of '" + name + "'");
-      p.b = parse(spec["max"], "the upper bound of '" + name + "'");
-      if (depends_on_any(p.a, ocp.u) >= 0 || depends_on_any(p.b, ocp.u) >= 0)
+      p.a = Parse(spec["min"], "the lower bound of '" + name + "'");
+      p.b = Parse(spec["max"], "the upper bound of '" + name + "'");
+      if (DependsOnAny(p.a, ocp.u) >= 0 || DependsOnAny(p.b, ocp.u) >= 0)
         reader.Fail(spec, "the bounds of '" + name + "' cannot depend on a control");
       {  // with the constants at their defaults (bounds that depend on states are not checked)
         exmap defaults;
@@ -1001,8 +1233,8 @@ Ocp ParseModelSections(const std::string& path) {
       double tol = spec["tolerance"] ? reader.Number(spec["tolerance"], "tolerance") : 1e-2;
       if (!(eps > 0)) reader.Fail(spec["epsilon"], "epsilon must be positive");
       if (!(tol > 0 && tol < 1)) reader.Fail(spec["tolerance"], "tolerance must be in (0, 1)");
-      p.eps = add_constant(it->first, name + "_epsilon", eps, COSTATE_CONSTANT_PENALTY);
-      p.tol = add_constant(it->first, name + "_tolerance", tol, COSTATE_CONSTANT_PENALTY);
+      p.eps = AddConstant(it->first, name + "_epsilon", eps, COSTATE_CONSTANT_PENALTY);
+      p.tol = AddConstant(it->first, name + "_tolerance", tol, COSTATE_CONSTANT_PENALTY);
       ex P = p.family == "cos_log" ? CosLogBarrier(ocp.u[p.control], p.a, p.b, p.eps, p.tol)
                                    : QuadraticPenalty(ocp.u[p.control], p.a, p.b, p.eps, p.tol);
       penalty += P;
@@ -1010,7 +1242,10 @@ Ocp ParseModelSections(const std::string& path) {
       control_penalties.push_back(p);
     }
   }
+}
 
+// Path constraints: exterior penalties or log barriers.
+void ModelParser::ReadPathConstraints() {
   // ---- path constraints ----
   if (YAML::Node pc = root["constraints"]) {
     if (!pc.IsMap()) reader.Fail(pc, "'constraints' must be a mapping name: {expr:, min:, max:, penalty:, epsilon:, tolerance:}");
@@ -1031,40 +1266,41 @@ Ocp ParseModelSections(const std::string& path) {
                                          DidYouMean(family, {"exterior", "log_barrier"}) + " (known: exterior, log_barrier)");
       if (spec["smoothing"] && family != "exterior")
         reader.Fail(spec["smoothing"], "smoothing is an option of the exterior penalty, not of " + family);
-      ex e = parse(spec["expr"], "constraint '" + name + "'");
-      if (depends_on_any(e, ocp.xdot) >= 0) reader.Fail(spec["expr"], "constraint '" + name + "' cannot contain der()");
+      ex e = Parse(spec["expr"], "constraint '" + name + "'");
+      if (DependsOnAny(e, ocp.xdot) >= 0) reader.Fail(spec["expr"], "constraint '" + name + "' cannot contain der()");
       double eps = spec["epsilon"] ? reader.Number(spec["epsilon"], "epsilon") : 1e-3;
       double tol = spec["tolerance"] ? reader.Number(spec["tolerance"], "tolerance") : 1e-2;
       if (!(eps > 0)) reader.Fail(spec["epsilon"], "epsilon must be positive");
       if (!(tol > 0)) reader.Fail(spec["tolerance"], "tolerance must be positive");
       reader.Declare(it->first, name, "constraint");
-      ex ceps = add_constant(it->first, name + "_epsilon", eps, COSTATE_CONSTANT_PENALTY);
-      ex ctol = add_constant(it->first, name + "_tolerance", tol, COSTATE_CONSTANT_PENALTY);
+      ex ceps = AddConstant(it->first, name + "_epsilon", eps, COSTATE_CONSTANT_PENALTY);
+      ex ctol = AddConstant(it->first, name + "_tolerance", tol, COSTATE_CONSTANT_PENALTY);
       ex csmooth;
       if (family == "exterior") {
         const double smooth = spec["smoothing"] ? reader.Number(spec["smoothing"], "smoothing") : 0.05;
         if (!(smooth > 0)) reader.Fail(spec["smoothing"], "smoothing must be positive");
-        csmooth = add_constant(it->first, name + "_smoothing", smooth, COSTATE_CONSTANT_PENALTY);
+        csmooth = AddConstant(it->first, name + "_smoothing", smooth, COSTATE_CONSTANT_PENALTY);
       }
       std::vector<ex> sides;
       if (!spec["min"] && !spec["max"]) sides.push_back(e);
-      if (spec["max"]) sides.push_back(e - parse(spec["max"], "the upper limit of '" + name + "'"));
-      if (spec["min"]) sides.push_back(parse(spec["min"], "the lower limit of '" + name + "'") - e);
+      if (spec["max"]) sides.push_back(e - Parse(spec["max"], "the upper limit of '" + name + "'"));
+      if (spec["min"]) sides.push_back(Parse(spec["min"], "the lower limit of '" + name + "'") - e);
       for (const ex& side : sides) {
         const ex P = family == "exterior" ? ExteriorPenalty(side, ceps, ctol, csmooth) : LogBarrier(side, ceps, ctol);
         penalty += P;
-        if (depends_on_any(P, ocp.u) < 0) state_penalty += P;
+        if (DependsOnAny(P, ocp.u) < 0) state_penalty += P;
       }
     }
   }
+}
 
+// The boundary conditions as maps x_i = L_i(rho), x_f = L_f(rho) (method.md section 1).
+void ModelParser::ReadBoundary() {
   // ---- boundary conditions through maps x_i = L_i(rho), x_f = L_f(rho) (method.md section 1) ----
-  YAML::Node bnode = root["boundary"];
-  GiNaC::symtab boundary_table;  // constants and boundary parameters only
+  bnode = root["boundary"];
   for (size_t k = 0; k < ocp.c.size(); ++k) boundary_table[ocp.constant_names[k]] = ocp.c[k];
   boundary_table["pi"] = GiNaC::Pi;
   boundary_table["Pi"] = GiNaC::Pi;
-  std::vector<ex> param_guess_named;
   if (bnode && !bnode.IsMap()) reader.Fail(bnode, "'boundary' must be a mapping with parameters:, initial:, final:, cyclic:");
   if (bnode)
     for (auto it = bnode.begin(); it != bnode.end(); ++it) {
@@ -1093,32 +1329,21 @@ Ocp ParseModelSections(const std::string& path) {
     else
       reader.Fail(ps, "'parameters' must be a list of names or a mapping name: guess");
   }
-  const int r_named = static_cast<int>(ocp.rho.size());
+  r_named = static_cast<int>(ocp.rho.size());
   ocp.L_initial.assign(n, GiNaC::ex());
   ocp.L_final.assign(n, GiNaC::ex());
-  std::vector<bool> cyclic(n, false);
+  cyclic.assign(n, false);
   // Maps free of rho, for the default guess; an ex() is 0, so which states have one is kept apart
   // (a state fixed at 0 once counted as not fixed, and its guess lost the straight line).
-  std::vector<ex> fixed_initial(n), fixed_final(n);
-  std::vector<bool> has_fixed_initial(n, false), has_fixed_final(n, false);
-  auto state_index = [&](const YAML::Node& node, const std::string& name, const std::string& where) {
-    auto pos = std::find(ocp.state_names.begin(), ocp.state_names.end(), name);
-    if (pos == ocp.state_names.end())
-      reader.Fail(node, "'" + name + "' in " + where + " is not a state" + DidYouMean(name, ocp.state_names));
-    return static_cast<int>(pos - ocp.state_names.begin());
-  };
-  auto implicit_param = [&](const std::string& name) {
-    ocp.param_names.push_back(name);
-    ocp.rho.emplace_back(name);
-    ocp.param_switch.push_back(-1);
-    ocp.param_switch_value.push_back(0);
-    return ocp.rho.back();
-  };
+  fixed_initial.assign(n, ex());
+  fixed_final.assign(n, ex());
+  has_fixed_initial.assign(n, false);
+  has_fixed_final.assign(n, false);
   if (bnode && bnode["cyclic"]) {
     YAML::Node cy = bnode["cyclic"];
     if (!cy.IsSequence()) reader.Fail(cy, "'cyclic' must be a list of states");
     for (const auto& s : cy) {
-      int i = state_index(s, reader.Scalar(s, "a state name"), "'cyclic'");
+      int i = StateIndex(s, reader.Scalar(s, "a state name"), "'cyclic'");
       if (cyclic[i]) reader.Fail(s, "state '" + ocp.state_names[i] + "' is listed twice in 'cyclic'");
       cyclic[i] = true;
     }
@@ -1129,115 +1354,19 @@ Ocp ParseModelSections(const std::string& path) {
   // the manifold are zero at the initial end (the mechanism starts assembled) and free at the final
   // end (constraint1_final, constraint1_rate_final, ...), where the constraints' own motion decides
   // them (CheckConstraintModes).
-  struct EndGuess {
-    int param;
-    int coordinate;  // index into independent.names
-    bool rate;
-    bool at_final;
-  };
-  std::vector<EndGuess> independent_guesses;
   // The independent coordinates' values fixed at [initial, final] (for the default guess); which are
   // fixed is kept apart, as for the states, since an ex() is 0.
-  std::vector<std::vector<ex>> independent_fixed(2, std::vector<ex>(independent.names.size()));
-  std::vector<std::vector<bool>> independent_has_fixed(2, std::vector<bool>(independent.names.size(), false));
-  auto MapIndependentEnd = [&](const std::string& key, const YAML::Node& end, const std::vector<std::optional<YAML::Node>>& given_theta,
-                               const std::vector<std::optional<YAML::Node>>& given_omega, std::vector<ex>& L, std::vector<ex>& fixed,
-                               std::vector<bool>& has_fixed, std::vector<bool>& nodes) {
-    const bool at_final = key == "final";
-    for (const auto& [q, v] : mechanical)
-      if (nodes[q] || nodes[v] || cyclic[q] || cyclic[v])
-        reader.Fail(end, "the " + key + " end gives the independent coordinates and also the generalised " +
-                             (nodes[q] || cyclic[q] ? "coordinate '" + ocp.state_names[q] : "rate '" + ocp.state_names[v]) +
-                             "'" + (cyclic[q] || cyclic[v] ? " (cyclic)" : "") + ": give the mechanism's state one way");
-    const size_t d = independent.names.size(), nc = holonomic.size();
-    std::vector<ex> th(d), om(d), mu(nc, 0), nu(nc, 0);
-    for (size_t j = 0; j < d; ++j)
-      for (const bool rate : {false, true}) {
-        const std::optional<YAML::Node>& value = rate ? given_omega[j] : given_theta[j];
-        const std::string& name = rate ? independent.rate_names[j] : independent.names[j];
-        ex& out = rate ? om[j] : th[j];
-        if (value) {
-          out = parse_with(boundary_table, *value, "the " + key + " value of '" + name + "'");
-          if (!rate && depends_on_any(out, ocp.rho) < 0) {
-            independent_fixed[at_final][j] = out;
-            independent_has_fixed[at_final][j] = true;
-          }
-        } else {
-          out = implicit_param(name + "_" + key);
-          independent_guesses.push_back({ocp.r() - 1, static_cast<int>(j), rate, at_final});
-        }
-      }
-    for (size_t c = 0; at_final && c < nc; ++c) {
-      mu[c] = implicit_param("constraint" + std::to_string(c + 1) + "_final");
-      nu[c] = implicit_param("constraint" + std::to_string(c + 1) + "_rate_final");
-    }
-    independent.Map(ocp, th, om, mu, nu, L);
-    for (const auto& [q, v] : mechanical)
-      for (const int i : {q, v}) {
-        nodes[i] = true;
-        if (depends_on_any(L[i], ocp.rho) < 0) {
-          fixed[i] = L[i];
-          has_fixed[i] = true;
-        }
-      }
-  };
-  auto read_end = [&](const char* key, std::vector<ex>& L, std::vector<ex>& fixed, std::vector<bool>& has_fixed) {
-    std::vector<bool> nodes(n, false);  // which states this end gives
-    if (!bnode || !bnode[key]) return nodes;
-    YAML::Node end = bnode[key];
-    if (!end.IsMap()) reader.Fail(end, std::string("'") + key + "' must be a mapping state: value");
-    std::vector<std::optional<YAML::Node>> given_theta(independent.names.size()), given_omega(independent.names.size());
-    bool any_independent = false;
-    for (auto it = end.begin(); it != end.end(); ++it) {
-      std::string name = it->first.as<std::string>();
-      bool is_rate = false;
-      if (const int j = independent.IndexOf(name, &is_rate); j >= 0) {
-        if (it->second.IsMap()) reader.Fail(it->second, "an independent coordinate or rate takes a value (an expression), not a switchable condition");
-        std::optional<YAML::Node>& slot = is_rate ? given_omega[j] : given_theta[j];
-        if (slot) reader.Fail(it->first, "'" + name + "' is given twice at the " + key + " end");
-        slot.emplace(it->second);
-        any_independent = true;
-        continue;
-      }
-      int i = state_index(it->first, name, std::string("'") + key + "'");
-      if (cyclic[i]) reader.Fail(it->first, "state '" + name + "' is cyclic and cannot also be given at the " + key + " end");
-      if (nodes[i]) reader.Fail(it->first, "state '" + name + "' is given twice at the " + key + " end");
-      nodes[i] = true;
-      YAML::Node value = it->second;
-      if (value.IsMap()) {  // switchable: {value: expr, switch: NAME, default: fixed|free}
-        if (!value["value"] || !value["switch"])
-          reader.Fail(value, "a switchable condition is written {value: EXPR, switch: NAME, default: fixed|free}");
-        std::string sw = reader.Scalar(value["switch"], "switch");
-        std::string def = value["default"] ? reader.Scalar(value["default"], "default") : "fixed";
-        if (def != "fixed" && def != "free") reader.Fail(value["default"], "the default of a switch is 'fixed' or 'free'");
-        ex target = parse_with(boundary_table, value["value"], "the " + std::string(key) + " value of '" + name + "'");
-        add_constant(value["switch"], sw, def == "fixed" ? 1.0 : 0.0, COSTATE_CONSTANT_SWITCH);
-        boundary_table[sw] = ocp.c.back();
-        L[i] = implicit_param(name + "_" + key);
-        ocp.param_switch.back() = static_cast<int>(ocp.c.size()) - 1;
-        ocp.param_switch_value.back() = target;
-        fixed[i] = target;
-        has_fixed[i] = true;
-      } else {
-        L[i] = parse_with(boundary_table, value, "the " + std::string(key) + " value of '" + name + "'");
-        if (depends_on_any(L[i], ocp.rho) < 0) {
-          fixed[i] = L[i];
-          has_fixed[i] = true;
-        }
-      }
-    }
-    if (any_independent) MapIndependentEnd(key, end, given_theta, given_omega, L, fixed, has_fixed, nodes);
-    return nodes;
-  };
-  std::vector<bool> initial_nodes = read_end("initial", ocp.L_initial, fixed_initial, has_fixed_initial);
-  std::vector<bool> final_nodes = read_end("final", ocp.L_final, fixed_final, has_fixed_final);
+  independent_fixed.assign(2, std::vector<ex>(independent.names.size()));
+  independent_has_fixed.assign(2, std::vector<bool>(independent.names.size(), false));
+  std::vector<bool> initial_nodes = ReadEnd("initial", ocp.L_initial, fixed_initial, has_fixed_initial);
+  std::vector<bool> final_nodes = ReadEnd("final", ocp.L_final, fixed_final, has_fixed_final);
   for (int i = 0; i < n; ++i) {
     if (cyclic[i]) {
-      ocp.L_initial[i] = ocp.L_final[i] = implicit_param(ocp.state_names[i] + "_cyclic");
+      ocp.L_initial[i] = ocp.L_final[i] = ImplicitParam(ocp.state_names[i] + "_cyclic");
       continue;
     }
-    if (ocp.L_initial[i].is_equal(GiNaC::ex()) && !initial_nodes[i]) ocp.L_initial[i] = implicit_param(ocp.state_names[i] + "_initial");
-    if (ocp.L_final[i].is_equal(GiNaC::ex()) && !final_nodes[i]) ocp.L_final[i] = implicit_param(ocp.state_names[i] + "_final");
+    if (ocp.L_initial[i].is_equal(GiNaC::ex()) && !initial_nodes[i]) ocp.L_initial[i] = ImplicitParam(ocp.state_names[i] + "_initial");
+    if (ocp.L_final[i].is_equal(GiNaC::ex()) && !final_nodes[i]) ocp.L_final[i] = ImplicitParam(ocp.state_names[i] + "_final");
   }
   for (int j = 0; j < r_named; ++j) {
     bool used = false;
@@ -1248,49 +1377,32 @@ Ocp ParseModelSections(const std::string& path) {
     if (std::count(ocp.param_names.begin(), ocp.param_names.end(), name) > 1)
       reader.Fail(bnode, "boundary parameter name '" + name + "' is generated twice; rename the parameter");
   if (!holonomic.empty()) CheckConstraintModes(reader, ocp, independent, lagrangian, bnode);
+}
 
+// The initial guess (and the default: straight lines between fixed ends).
+void ModelParser::ReadGuess() {
   // ---- initial guess ----
-  YAML::Node guess = root["guess"];
+  guess = root["guess"];
   if (guess && !guess.IsMap()) reader.Fail(guess, "'guess' must be a mapping with states:, costates:, controls:");
   exmap z_guess_map;  // guesses are written in the original independent variable
-  if (ocp.free_final) z_guess_map[expander.z_original] = ocp.z_initial + ocp.z * (ocp.z_final - ocp.z_initial);
-  else z_guess_map[expander.z_original] = ocp.z;
+  if (ocp.free_final) z_guess_map[expander->z_original] = ocp.z_initial + ocp.z * (ocp.z_final - ocp.z_initial);
+  else z_guess_map[expander->z_original] = ocp.z;
   std::vector<ex> xg(n), lg(n, 0), ug(ocp.m(), 0);
   // The default guess of a quantity: the straight line between its fixed ends, else the fixed end, else zero.
-  auto straight_line = [&](bool fi, const ex& initial, bool ff, const ex& final_value) -> ex {
-    const ex frac = (expander.z_original - ocp.z_initial) / (ocp.ZFinal() - ocp.z_initial);
-    if (fi && ff) return initial + (final_value - initial) * frac;
-    return fi ? initial : ff ? final_value : ex(0);
-  };
-  for (int i = 0; i < n; ++i) xg[i] = straight_line(has_fixed_initial[i], fixed_initial[i], has_fixed_final[i], fixed_final[i]);
+  for (int i = 0; i < n; ++i) xg[i] = StraightLine(has_fixed_initial[i], fixed_initial[i], has_fixed_final[i], fixed_final[i]);
   if (ocp.free_final) xg[n - 1] = ocp.z_final;
   for (const auto& p : control_penalties) ug[p.control] = (p.a + p.b) / 2;
-  GiNaC::symtab guess_table;
   for (size_t k = 0; k < ocp.c.size(); ++k) guess_table[ocp.constant_names[k]] = ocp.c[k];
-  guess_table[ocp.independent] = expander.z_original;
+  guess_table[ocp.independent] = expander->z_original;
   guess_table["pi"] = GiNaC::Pi;
   guess_table["Pi"] = GiNaC::Pi;
-  auto read_guess = [&](const char* key, const std::vector<std::string>& names, std::vector<ex>& out) {
-    if (!guess || !guess[key]) return;
-    YAML::Node g = guess[key];
-    if (!g.IsMap()) reader.Fail(g, std::string("'guess: ") + key + "' must be a mapping name: expression");
-    for (auto it = g.begin(); it != g.end(); ++it) {
-      std::string name = it->first.as<std::string>();
-      bool is_rate = false;
-      if (std::string(key) == "states" && independent.IndexOf(name, &is_rate) >= 0) continue;  // IndependentGuess
-      auto pos = std::find(names.begin(), names.end(), name);
-      if (pos == names.end())
-        reader.Fail(it->first, "'" + name + "' in 'guess: " + key + "' is not one of the " + key + DidYouMean(name, names));
-      out[pos - names.begin()] = parse_with(guess_table, it->second, std::string("the guess of '") + name + "'");
-    }
-  };
   if (guess)
     for (auto it = guess.begin(); it != guess.end(); ++it) {
       std::string key = it->first.as<std::string>();
       if (key != "states" && key != "costates" && key != "controls" && key != "parameters")
         reader.Fail(it->first, "unknown key '" + key + "' in 'guess'" + DidYouMean(key, {"states", "costates", "controls", "parameters"}));
     }
-  read_guess("states", ocp.state_names, xg);
+  ReadGuessEntries("states", ocp.state_names, xg);
   // The guess of the independent coordinates (given, else the straight line between the values fixed
   // at the ends, else the fixed end, else 0) and of their rates (given, else the time derivative of the
   // coordinate's guess), mapped onto the manifold: a start that satisfies the constraints. Used unless
@@ -1306,7 +1418,7 @@ Ocp ParseModelSections(const std::string& path) {
         const std::string name = it->first.as<std::string>();
         const int j = independent.IndexOf(name, &is_rate);
         if (j >= 0) {
-          (is_rate ? omega_guess : theta_guess)[j] = parse_with(guess_table, it->second, "the guess of '" + name + "'");
+          (is_rate ? omega_guess : theta_guess)[j] = ParseWith(guess_table, it->second, "the guess of '" + name + "'");
           given[2 * j + is_rate] = any_given = true;
         }
         for (const auto& [q, v] : mechanical)
@@ -1317,9 +1429,9 @@ Ocp ParseModelSections(const std::string& path) {
       }
     for (size_t j = 0; j < independent.names.size(); ++j) {
       if (!given[2 * j])
-        theta_guess[j] = straight_line(independent_has_fixed[0][j], independent_fixed[0][j], independent_has_fixed[1][j],
+        theta_guess[j] = StraightLine(independent_has_fixed[0][j], independent_fixed[0][j], independent_has_fixed[1][j],
                                        independent_fixed[1][j]);
-      if (!given[2 * j + 1]) omega_guess[j] = theta_guess[j].diff(expander.z_original);
+      if (!given[2 * j + 1]) omega_guess[j] = theta_guess[j].diff(expander->z_original);
     }
     if (natural_given.empty()) {
       std::vector<ex> mapped(n), zeros(holonomic.size(), 0);
@@ -1327,12 +1439,12 @@ Ocp ParseModelSections(const std::string& path) {
       for (const auto& [q, v] : mechanical) xg[q] = mapped[q], xg[v] = mapped[v];
     }
   }
-  read_guess("costates", ocp.state_names, lg);
-  read_guess("controls", ocp.control_names, ug);
+  ReadGuessEntries("costates", ocp.state_names, lg);
+  ReadGuessEntries("controls", ocp.control_names, ug);
   if (guess && guess["parameters"]) {
     std::vector<std::string> named(ocp.param_names.begin(), ocp.param_names.begin() + r_named);
     std::vector<ex> pg(param_guess_named.begin(), param_guess_named.end());
-    read_guess("parameters", named, pg);
+    ReadGuessEntries("parameters", named, pg);
     for (int j = 0; j < r_named; ++j) param_guess_named[j] = pg[j];
   }
   for (int i = 0; i < n; ++i) ocp.y_guess.push_back(xg[i].subs(z_guess_map));
@@ -1344,7 +1456,7 @@ Ocp ParseModelSections(const std::string& path) {
     auto end_guess = std::find_if(independent_guesses.begin(), independent_guesses.end(), [&](const EndGuess& g) { return g.param == j; });
     if (end_guess != independent_guesses.end()) {
       const ex& e = (end_guess->rate ? omega_guess : theta_guess)[end_guess->coordinate];
-      ocp.param_guess.push_back(e.subs(expander.z_original == (end_guess->at_final ? ocp.ZFinal() : ex(ocp.z_initial))));
+      ocp.param_guess.push_back(e.subs(expander->z_original == (end_guess->at_final ? ocp.ZFinal() : ex(ocp.z_initial))));
       continue;
     }
     // An implicit parameter is the value of one state at one end: guess it from the guessed end state.
@@ -1355,18 +1467,21 @@ Ocp ParseModelSections(const std::string& path) {
     }
     ocp.param_guess.push_back(guess_j);
   }
+}
 
+// The free final value rescaled to [0, 1] (method.md section 2), the end costs and the control bounds.
+void ModelParser::Rescale() {
   // ---- the free final value: rescale to [0, 1] (method.md section 2) ----
   ex scale = 1;
   exmap z_map;
   if (ocp.free_final) {
     scale = ocp.x[n - 1] - ocp.z_initial;
-    z_map[expander.z_original] = ocp.z_initial + ocp.z * scale;
+    z_map[expander->z_original] = ocp.z_initial + ocp.z * scale;
     ocp.A(n - 1, n - 1) = 1;  // z_f' = 0
     ocp.b[n - 1] = 0;
     ocp.equation_names.push_back("dynamics " + ocp.state_names[n - 1] + " (constant)");
   } else {
-    z_map[expander.z_original] = ocp.z;
+    z_map[expander->z_original] = ocp.z;
   }
   for (int i = 0; i < n_user; ++i) {
     for (int j = 0; j < n; ++j) ocp.A(i, j) = ocp.A(i, j).subs(z_map);
@@ -1374,8 +1489,8 @@ Ocp ParseModelSections(const std::string& path) {
   }
   ocp.lagrange = (scale * (lagrange + penalty)).subs(z_map);
   ocp.penalty = (scale * penalty).subs(z_map);
-  ocp.q_initial = endpoint("initial", ocp.x0, ocp.d0, ocp.z_initial);
-  ocp.q_final = endpoint("final", ocp.xN, ocp.dN, ocp.free_final ? ex(ocp.xN[n - 1]) : ocp.ZFinal());
+  ocp.q_initial = Endpoint("initial", ocp.x0, ocp.d0, ocp.z_initial);
+  ocp.q_final = Endpoint("final", ocp.xN, ocp.dN, ocp.free_final ? ex(ocp.xN[n - 1]) : ocp.ZFinal());
 
   ocp.u_lower.assign(ocp.m(), -ocp.infinity);
   ocp.u_upper.assign(ocp.m(), ocp.infinity);
@@ -1396,7 +1511,10 @@ Ocp ParseModelSections(const std::string& path) {
     bound.scale = scale;
     ocp.control_bounds.push_back(bound);
   }
+}
 
+// Continuation blends must name constants (settings.cpp reads the values; a typo would blend nothing).
+void ModelParser::CheckContinuation() {
   // Continuation blends must name constants (settings.cpp reads the values; a typo would blend nothing).
   if (YAML::Node cont = root["continuation"]; cont && cont.IsSequence()) {
     int index = 0;
@@ -1418,14 +1536,13 @@ Ocp ParseModelSections(const std::string& path) {
   for (int i = 0; i < n; ++i) ocp.boundary_names.push_back("final " + ocp.state_names[i]);
   for (int j = 0; j < ocp.r(); ++j)
     ocp.boundary_names.push_back((ocp.param_switch[j] >= 0 ? "switchable " : "transversality ") + ocp.param_names[j]);
-  return ocp;
 }
 
 }  // namespace
 
 Ocp ParseModel(const std::string& path) {
   try {
-    return ParseModelSections(path);
+    return ModelParser(path).Parse();
   } catch (const YAML::Exception& e) {  // a node of another kind than the reader expects (a key that is a list, ...)
     throw ModelError(path, e.mark.is_null() ? 0 : e.mark.line + 1, e.mark.column + 1, "unexpected YAML structure: " + e.msg);
   }

@@ -61,9 +61,6 @@ SolveResult IpoptBackend::DoSolve(NonlinearSystem& system, std::vector<double>* 
     if (log_ && print_level_ > 0) *log_ << result.BriefReport() << "\n";
     return result;
   };
-  std::string why;
-  if (!Available(&why)) return done(SolveStatus::kUnavailable, "solver 'ipopt' is unavailable: " + why);
-  if (!options_.IsValid(&why)) return done(SolveStatus::kInvalidInput, "invalid option of solver 'ipopt': " + why);
   auto* disc = dynamic_cast<Discretisation*>(&system);
   if (!disc)
     return done(SolveStatus::kInvalidInput,
@@ -71,10 +68,6 @@ SolveResult IpoptBackend::DoSolve(NonlinearSystem& system, std::vector<double>* 
                 "costate::Discretisation, not a general nonlinear system");
   const Problem& problem = disc->GetProblem();
   try {
-    if (z->empty()) *z = disc->InitialGuess();
-    if (static_cast<int>(z->size()) != disc->Size())
-      return done(SolveStatus::kInvalidInput, "the start has " + std::to_string(z->size()) + " values, the system " +
-                                                  std::to_string(disc->Size()));
     DirectTranscription nlp(problem, disc->GetMesh(), disc->Tables(), disc->Constants(), options_.control_bounds, options_.bound_margin);
     // Start: the states and rho of z, the controls of the discretisation's warm start (the guess or
     // the last solve), else the model's guess.

@@ -169,17 +169,8 @@ SolveResult KinsolBackend::DoSolve(NonlinearSystem& system, std::vector<double>*
     return result;
   };
   std::string why;
-  if (!options_.IsValid(&why)) return finish(SolveStatus::kInvalidInput, why);
-
   const int n = system.Size();
   const SparsePattern& pattern = system.JacobianPattern();
-  if (n <= 0 || pattern.rows != n || pattern.cols != n || static_cast<int>(pattern.col_ptr.size()) != n + 1)
-    return finish(SolveStatus::kInvalidInput, "the system is empty or its Jacobian pattern is not square " + std::to_string(n));
-  if (z->empty()) z->assign(n, 0.0);
-  if (static_cast<int>(z->size()) != n)
-    return finish(SolveStatus::kInvalidInput, "start vector has " + std::to_string(z->size()) + " entries, the system " + std::to_string(n));
-  for (int i = 0; i < n; ++i)
-    if (!std::isfinite((*z)[i])) return finish(SolveStatus::kInvalidInput, "start value of " + system.UnknownName(i) + " is not finite");
 
   CallbackData data;
   data.system = &system;

@@ -81,12 +81,6 @@ SolveResult NewtonBackend::DoSolve(NonlinearSystem& system, std::vector<double>*
   options.log = log_;
   options.print_level = log_ ? print_level_ : 0;
   options.check_root = false;  // SolverBackend::Solve checks the root once, for every backend
-  std::string why;
-  if (!options.IsValid(&why)) {
-    result.status = SolveStatus::kInvalidInput;
-    result.message = why;
-    return result;
-  }
   try {
     if (!solver_) solver_ = std::make_unique<NewtonSolver>(options);
     else solver_->set_options(options);  // keeps the analysis unless the linear solver type changed

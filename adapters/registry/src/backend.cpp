@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <chrono>
 #include <cmath>
 #include <exception>
 #include <ostream>
@@ -85,8 +86,44 @@ double SolveResult::Detail(const std::string& name) const {
 SolverBackend::~SolverBackend() = default;
 
 SolveResult SolverBackend::Solve(NonlinearSystem& system, std::vector<double>* z) {
-  SolveResult result = DoSolve(system, z);
-  if (!result.Converged() || z->size() != static_cast<size_t>(system.Size())) return result;
+  const auto start = std::chrono::steady_clock::now();
+  SolveResult result;
+  result.initial_scaled_residual = result.final_scaled_residual = std::numeric_limits<double>::quiet_NaN();
+  std::string why;
+  auto refuse = [&](SolveStatus status, std::string message) {
+    result.status = status;
+    result.message = std::move(message);
+    if (log_ && print_level_ > 0) *log_ << Name() << ": " << result.message << "\n";
+  };
+  // The prologue every backend shares: built in, valid options, a square system, a finite start of
+  // its size (an empty start is all zeros).
+  const int n = system.Size();
+  const SparsePattern& pattern = system.JacobianPattern();
+  if (!Available(&why)) {
+    refuse(SolveStatus::kUnavailable, "solver '" + std::string(Name()) + "' is unavailable: " + why);
+  } else if (!ValidateOptions(&why)) {
+    refuse(SolveStatus::kInvalidInput, "invalid option of solver '" + std::string(Name()) + "': " + why);
+  } else if (n <= 0 || pattern.rows != n || pattern.cols != n || static_cast<int>(pattern.col_ptr.size()) != n + 1) {
+    refuse(SolveStatus::kInvalidInput, "the system is empty or its Jacobian pattern (" + std::to_string(pattern.rows) + " x " +
+                                           std::to_string(pattern.cols) + ") is not square of its " + std::to_string(n) +
+                                           " unknowns");
+  } else {
+    if (z->empty()) z->assign(n, 0.0);
+    int bad = -1;
+    for (int i = 0; i < static_cast<int>(z->size()) && bad < 0; ++i)
+      if (!std::isfinite((*z)[i])) bad = i;
+    if (static_cast<int>(z->size()) != n)
+      refuse(SolveStatus::kInvalidInput, "start vector has " + std::to_string(z->size()) + " entries, the system " + std::to_string(n));
+    else if (bad >= 0)
+      refuse(SolveStatus::kInvalidInput, "start value of " + SafeName(system, bad, false) + " is not finite");
+    else
+      result = DoSolve(system, z);
+  }
+  // The epilogue: one clock for every backend, and a root the system rejects is no solution.
+  result.backend = Name();
+  result.timings.total = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  result.timings.solver = std::max(0.0, result.timings.total - result.timings.evaluation);
+  if (!result.Converged()) return result;
   std::string defect;
   try {
     defect = system.RootDefect(z->data());

@@ -120,7 +120,9 @@ class SolverBackend {
 
  protected:
   SolverBackend() = default;
-  // The backend's own solve (Solve's contract without the root check).
+  // The backend's own solve, called by Solve only when the backend is available, its options are
+  // valid and the start is a finite vector of system.Size() values for a square system (Solve's
+  // shared prologue); Solve then sets backend, timings.total and timings.solver and checks the root.
   virtual SolveResult DoSolve(NonlinearSystem& system, std::vector<double>* z) = 0;
   // False with *why when the typed options are out of range (the struct's IsValid).
   virtual bool ValidateOptions(std::string* why) const = 0;
