@@ -310,119 +310,71 @@ GeneratedSources Emitter::Emit() {
           << "};\n";
     return fn;
   };
-  {
-    const std::string fn = sparse_block("M", o.M, "M(y) = [[T, -A^T], [A, 0]], T = W^T - W (method.md section 2)", false);
-    table << "  m.eval_M = " << fn << ";\n";
-  }
-  {
-    const std::string fn = sparse_block("dMv_dy", o.dMv_dy, "d(M(y) v)/dy for the midpoint Jacobian blocks (method.md section 3)", false);
-    table << "  m.eval_dMv_dy = " << fn << ";\n";
-  }
-  {
-    const std::string fn = Role("n", "n(y, u) = (grad_x H, b) (method.md section 2)", o.n_vec, false);
-    table << "  m.eval_n = " << fn << ";\n";
-  }
-  {
-    const std::string fn = sparse_block("dn_dy", o.dn_dy, "dn/dy", false);
-    table << "  m.eval_dn_dy = " << fn << ";\n";
-  }
-  {
-    const std::string fn = sparse_block("dn_du", o.dn_du, "dn/du", false);
-    table << "  m.eval_dn_du = " << fn << ";\n";
-  }
-  {
-    const std::string fn = sparse_block("A", o.A, "A(x), the mass matrix of the dynamics A x' + b = 0", false);
-    table << "  m.eval_A = " << fn << ";\n";
-  }
-  if (o.m() > 0) {
-    {
-    const std::string fn = Role("g", "g(y, u) = grad_u H, the control equations", o.g, false);
-    table << "  m.eval_g = " << fn << ";\n";
-  }
-    {
-    const std::string fn = sparse_block("dg_dy", o.dg_dy, "dg/dy", false);
-    table << "  m.eval_dg_dy = " << fn << ";\n";
-  }
-    {
-    const std::string fn = sparse_block("dg_du", o.dg_du, "dg/du", false);
-    table << "  m.eval_dg_du = " << fn << ";\n";
-  }
-  } else {
+  // The evaluators in the table's order: a role, what it computes, and either a sparse block
+  // (with its pattern arrays) or a dense list of outputs. `when` leaves out what a model has not.
+  struct Evaluator {
+    const char* role;
+    const char* comment;
+    const GiNaC::matrix* block;  // sparse, or
+    std::vector<ex> outputs;     // dense
+    bool boundary = false;
+    bool when = true;
+    bool check_finite = true;
+  };
+  auto emit = [&](const std::vector<Evaluator>& evaluators) {
+    for (const Evaluator& e : evaluators) {
+      if (!e.when) continue;
+      const std::string fn = e.block ? sparse_block(e.role, *e.block, e.comment, e.boundary)
+                                     : Role(e.role, e.comment, e.outputs, e.boundary, e.check_finite);
+      table << "  m.eval_" << e.role << " = " << fn << ";\n";
+    }
+  };
+  const bool controls = o.m() > 0;
+  std::vector<ex> bounds(o.u_lower);
+  bounds.insert(bounds.end(), o.u_upper.begin(), o.u_upper.end());
+  std::vector<ex> guess(o.y_guess);
+  guess.insert(guess.end(), o.u_guess.begin(), o.u_guess.end());
+  emit({
+      {"M", "M(y) = [[T, -A^T], [A, 0]], T = W^T - W (method.md section 2)", &o.M, {}},
+      {"dMv_dy", "d(M(y) v)/dy for the midpoint Jacobian blocks (method.md section 3)", &o.dMv_dy, {}},
+      {"n", "n(y, u) = (grad_x H, b) (method.md section 2)", nullptr, o.n_vec},
+      {"dn_dy", "dn/dy", &o.dn_dy, {}},
+      {"dn_du", "dn/du", &o.dn_du, {}},
+      {"A", "A(x), the mass matrix of the dynamics A x' + b = 0", &o.A, {}},
+      {"g", "g(y, u) = grad_u H, the control equations", nullptr, o.g, false, controls},
+      {"dg_dy", "dg/dy", &o.dg_dy, {}, false, controls},
+      {"dg_du", "dg/du", &o.dg_du, {}, false, controls},
+  });
+  if (!controls) {
     table << "  m.dg_dy = costate_pattern{0, " << 2 * o.n() << ", 0, nullptr, nullptr};\n";
     table << "  m.dg_du = costate_pattern{0, 0, 0, nullptr, nullptr};\n";
   }
-  {
-    const std::string fn = sparse_block("W", o.W, "W = d(A^T lambda)/dx, with lambda the NLP multipliers (abi.h)", false);
-    table << "  m.eval_W = " << fn << ";\n";
-  }
-  {
-    const std::string fn = sparse_block("S_xx", o.S_xx, "d2(lambda^T A(x) v)/dx2 for exact NLP Hessians (abi.h)", false);
-    table << "  m.eval_S_xx = " << fn << ";\n";
-  }
-  if (o.m() > 0) {
-    std::vector<ex> bounds(o.u_lower);
-    bounds.insert(bounds.end(), o.u_upper.begin(), o.u_upper.end());
-    const std::string fn = Role("u_bounds", "control bounds: lower (m) then upper (m)", bounds, false, false);
-    table << "  m.eval_u_bounds = " << fn << ";\n";
-  }
-  if (o.control_mode == ControlMode::kClosedForm)
-    {
-    const std::string fn = Role("u_closed", "the controls solving g(y, u) = 0 in closed form (method.md section 3)", o.u_closed, false);
-    table << "  m.eval_u_closed = " << fn << ";\n";
-  }
-  {
-    const std::string fn = Role("lagrange", "the integrand f_p and its penalty part", {o.lagrange, o.penalty}, false);
-    table << "  m.eval_lagrange = " << fn << ";\n";
-  }
-  {
-    const std::string fn = Role("H", "H = f_p + lambda^T b, to compare candidate controls (the minimum principle)", {o.H}, false);
-    table << "  m.eval_H = " << fn << ";\n";
-  }
-  if (o.m() > 0) {
+  emit({
+      {"W", "W = d(A^T lambda)/dx, with lambda the NLP multipliers (abi.h)", &o.W, {}},
+      {"S_xx", "d2(lambda^T A(x) v)/dx2 for exact NLP Hessians (abi.h)", &o.S_xx, {}},
+      {"u_bounds", "control bounds: lower (m) then upper (m)", nullptr, bounds, false, controls, false},
+      {"u_closed", "the controls solving g(y, u) = 0 in closed form (method.md section 3)", nullptr, o.u_closed, false,
+       o.control_mode == ControlMode::kClosedForm},
+      {"lagrange", "the integrand f_p and its penalty part", nullptr, {o.lagrange, o.penalty}},
+      {"H", "H = f_p + lambda^T b, to compare candidate controls (the minimum principle)", nullptr, {o.H}},
+  });
+  if (controls) {
     arrays << "static const int32_t control_periodic[] = {";
     for (int j = 0; j < o.m(); ++j) arrays << (j ? ", " : "") << o.u_periodic[j];
     arrays << "};\n";
     table << "  m.control_periodic = control_periodic;\n";
   }
-  std::vector<ex> guess(o.y_guess);
-  guess.insert(guess.end(), o.u_guess.begin(), o.u_guess.end());
-  {
-    const std::string fn = Role("guess", "the initial guess y(z), u(z) of the model file", guess, false);
-    table << "  m.eval_guess = " << fn << ";\n";
-  }
-  {
-    const std::string fn = Role("dH_dc", "d/dc (f_p + lambda^T (A x' + b)), x' = v: the parameter sensitivity integrand", o.dH_dc, false);
-    table << "  m.eval_dH_dc = " << fn << ";\n";
-  }
-
-  {
-    const std::string fn = Role("bc", "boundary rows: x_i - L_i(rho), x_f - L_f(rho), transversality (method.md section 2)", o.bc, true);
-    table << "  m.eval_bc = " << fn << ";\n";
-  }
-  {
-    const std::string fn = sparse_block("bc_y0", o.bc_y0, "d bc / d y_0", true);
-    table << "  m.eval_bc_y0 = " << fn << ";\n";
-  }
-  {
-    const std::string fn = sparse_block("bc_yN", o.bc_yN, "d bc / d y_N", true);
-    table << "  m.eval_bc_yN = " << fn << ";\n";
-  }
-  {
-    const std::string fn = sparse_block("bc_rho", o.bc_rho, "d bc / d rho", true);
-    table << "  m.eval_bc_rho = " << fn << ";\n";
-  }
-  {
-    const std::string fn = Role("endpoint", "endpoint costs q_i, q_f", {o.q_initial, o.q_final}, true);
-    table << "  m.eval_endpoint = " << fn << ";\n";
-  }
-  {
-    const std::string fn = Role("param_guess", "the guess of the boundary parameters from the guessed end states", o.param_guess, true);
-    table << "  m.eval_param_guess = " << fn << ";\n";
-  }
-  {
-    const std::string fn = Role("dq_dc", "the boundary part of dJ/dc", o.dq_dc, true);
-    table << "  m.eval_dq_dc = " << fn << ";\n";
-  }
+  emit({
+      {"guess", "the initial guess y(z), u(z) of the model file", nullptr, guess},
+      {"dH_dc", "d/dc (f_p + lambda^T (A x' + b)), x' = v: the parameter sensitivity integrand", nullptr, o.dH_dc},
+      {"bc", "boundary rows: x_i - L_i(rho), x_f - L_f(rho), transversality (method.md section 2)", nullptr, o.bc, true},
+      {"bc_y0", "d bc / d y_0", &o.bc_y0, {}, true},
+      {"bc_yN", "d bc / d y_N", &o.bc_yN, {}, true},
+      {"bc_rho", "d bc / d rho", &o.bc_rho, {}, true},
+      {"endpoint", "endpoint costs q_i, q_f", nullptr, {o.q_initial, o.q_final}, true},
+      {"param_guess", "the guess of the boundary parameters from the guessed end states", nullptr, o.param_guess, true},
+      {"dq_dc", "the boundary part of dJ/dc", nullptr, o.dq_dc, true},
+  });
 
   // Names and the table.
   std::ostringstream model;
