@@ -177,6 +177,11 @@ std::string Quote(const std::string& s) {
   return out + "\"";
 }
 
+// names[i], or "entry i" where a list is shorter than its block.
+std::string At(const std::vector<std::string>& names, int i) {
+  return i >= 0 && i < static_cast<int>(names.size()) ? names[i] : "entry " + std::to_string(i);
+}
+
 }  // namespace
 
 Emitter::Emitter(const Ocp& ocp, const GenerateOptions& options, std::string out_dir)
@@ -205,6 +210,34 @@ Emitter::Emitter(const Ocp& ocp, const GenerateOptions& options, std::string out
   for (int j = 0; j < ocp.r(); ++j) boundary_inputs_[ocp.rho[j]] = "rho[" + std::to_string(j) + "]";
   point_inputs_[ocp.z] = "z";
   point_inputs_[ocp.infinity] = "HUGE_VAL";
+
+  // The legends: "//   y: [0] x, [1] v, [2] lambda_x, ..." one line per input array, wrapped.
+  auto legend_line = [](const std::string& array, const std::vector<std::string>& names) {
+    if (names.empty()) return std::string();
+    std::string text = "  //   " + array + ":", line = text;
+    text.clear();
+    for (size_t i = 0; i < names.size(); ++i) {
+      const std::string entry = " [" + std::to_string(i) + "] " + names[i] + (i + 1 < names.size() ? "," : "");
+      if (line.size() + entry.size() > 110) {
+        text += line + "\n";
+        line = "  //     ";
+      }
+      line += entry;
+    }
+    return text + line + "\n";
+  };
+  std::vector<std::string> y_names(ocp.state_names);
+  for (const auto& s : ocp.state_names) y_names.push_back("lambda_" + s);
+  std::vector<std::string> v_names;
+  for (const auto& s : y_names) v_names.push_back("der(" + s + ")");
+  std::vector<std::string> dd_names;
+  for (const auto& s : ocp.data_names) dd_names.push_back("d" + s + "/d" + ocp.independent);
+  point_legend_ = "  // Inputs: z the independent variable" + std::string(ocp.free_final ? " (normalised)" : "") + "\n" +
+                  legend_line("y", y_names) + legend_line("u", ocp.control_names) + legend_line("c", ocp.constant_names) +
+                  legend_line("d", ocp.data_names) + legend_line("dd", dd_names) + legend_line("v", v_names);
+  boundary_legend_ = "  // Inputs: y0 and yN as y at the two ends\n" + legend_line("y", y_names) +
+                     legend_line("rho", ocp.param_names) + legend_line("c", ocp.constant_names) +
+                     legend_line("d0 and dN", ocp.data_names);
 }
 
 std::string Emitter::Header() const {
@@ -223,7 +256,7 @@ void Emitter::WriteFile(const std::string& name, const std::string& text) {
 }
 
 std::string Emitter::Role(const std::string& role, const std::string& comment, const std::vector<ex>& outputs,
-                          bool boundary, bool check_finite) {
+                          bool boundary, const std::vector<std::string>& entry_names, bool check_finite) {
   const std::string fname = "costate_" + role;
   const std::string point_type = boundary ? "costate_boundary_point" : "costate_point";
   const std::string prologue =
@@ -239,8 +272,10 @@ std::string Emitter::Role(const std::string& role, const std::string& comment, c
     std::vector<std::string> values;
     for (size_t i = begin; i < end; ++i) values.push_back(w.Value(outputs[i]));
     std::ostringstream s;
-    s << "extern \"C\" int32_t " << name << "(const " << point_type << "* p, double* out) {\n" << prologue << w.body();
-    for (size_t i = begin; i < end; ++i) s << "  out[" << i << "] = " << values[i - begin] << ";\n";
+    s << "extern \"C\" int32_t " << name << "(const " << point_type << "* p, double* out) {\n"
+      << (boundary ? boundary_legend_ : point_legend_) << prologue << w.body();
+    for (size_t i = begin; i < end; ++i)
+      s << "  out[" << i << "] = " << values[i - begin] << ";" << (i < entry_names.size() ? "  // " + entry_names[i] : "") << "\n";
     if (check_finite)
       s << "  for (int i = " << begin << "; i < " << end << "; ++i)\n"
         << "    if (!std::isfinite(out[i])) return COSTATE_NONFINITE;\n";
@@ -292,10 +327,13 @@ GeneratedSources Emitter::Emit() {
   std::ostringstream table;  // member assignments of the model table
   std::ostringstream arrays;
   // Emits the evaluator of a sparse block and its pattern arrays; returns the evaluator's name.
-  auto sparse_block = [&](const std::string& member, const GiNaC::matrix& m, const std::string& comment,
-                          bool boundary) {
+  auto sparse_block = [&](const std::string& member, const GiNaC::matrix& m, const std::string& comment, bool boundary,
+                          const std::vector<std::string>& row_names, const std::vector<std::string>& col_names) {
     Sparse s = ToSparse(m);
-    std::string fn = Role(member, comment, s.values, boundary);
+    std::vector<std::string> entries;
+    for (size_t e = 0; e < s.row.size(); ++e)
+      entries.push_back("row " + std::to_string(s.row[e]) + " (" + At(row_names, s.row[e]) + "), d/d " + At(col_names, s.col[e]));
+    std::string fn = Role(member, comment, s.values, boundary, entries);
     auto list = [](const std::vector<int>& v) {
       std::string t;
       for (size_t i = 0; i < v.size(); ++i) t += (i ? (i % 20 ? ", " : ",\n    ") : "") + std::to_string(v[i]);
@@ -317,6 +355,9 @@ GeneratedSources Emitter::Emit() {
     const char* comment;
     const GiNaC::matrix* block;  // sparse, or
     std::vector<ex> outputs;     // dense
+    // The names of the block's rows (equations) and columns (unknowns); of a dense list's entries.
+    const std::vector<std::string>* rows;
+    const std::vector<std::string>* cols = nullptr;
     bool boundary = false;
     bool when = true;
     bool check_finite = true;
@@ -324,39 +365,52 @@ GeneratedSources Emitter::Emit() {
   auto emit = [&](const std::vector<Evaluator>& evaluators) {
     for (const Evaluator& e : evaluators) {
       if (!e.when) continue;
-      const std::string fn = e.block ? sparse_block(e.role, *e.block, e.comment, e.boundary)
-                                     : Role(e.role, e.comment, e.outputs, e.boundary, e.check_finite);
+      const std::string fn = e.block ? sparse_block(e.role, *e.block, e.comment, e.boundary, *e.rows, *e.cols)
+                                     : Role(e.role, e.comment, e.outputs, e.boundary, *e.rows, e.check_finite);
       table << "  m.eval_" << e.role << " = " << fn << ";\n";
     }
   };
   const bool controls = o.m() > 0;
+  // What the rows and columns are: the names of equations and unknowns (generated-code comments).
+  std::vector<std::string> y_names(o.state_names), control_equations, dynamics, momenta, bound_names, guess_names;
+  for (const auto& name : o.state_names) y_names.push_back("lambda_" + name);
+  const std::vector<std::string>& equations = o.equation_names;
+  for (int i = 0; i < o.n(); ++i) dynamics.push_back(At(o.equation_names, o.n() + i));
+  for (const auto& name : o.state_names) momenta.push_back("(A^T lambda)_" + name);
+  for (const auto& name : o.control_names) control_equations.push_back("the control equation of " + name);
+  for (const char* side : {"lower bound of ", "upper bound of "})
+    for (const auto& name : o.control_names) bound_names.push_back(side + name);
+  guess_names = y_names;
+  guess_names.insert(guess_names.end(), o.control_names.begin(), o.control_names.end());
+  const std::vector<std::string> lagrange_names = {"f_p", "its penalty part"}, h_names = {"H"},
+                                 endpoint_names = {"q_i", "q_f"};
   std::vector<ex> bounds(o.u_lower);
   bounds.insert(bounds.end(), o.u_upper.begin(), o.u_upper.end());
   std::vector<ex> guess(o.y_guess);
   guess.insert(guess.end(), o.u_guess.begin(), o.u_guess.end());
   emit({
-      {"M", "M(y) = [[T, -A^T], [A, 0]], T = W^T - W (method.md section 2)", &o.M, {}},
-      {"dMv_dy", "d(M(y) v)/dy for the midpoint Jacobian blocks (method.md section 3)", &o.dMv_dy, {}},
-      {"n", "n(y, u) = (grad_x H, b) (method.md section 2)", nullptr, o.n_vec},
-      {"dn_dy", "dn/dy", &o.dn_dy, {}},
-      {"dn_du", "dn/du", &o.dn_du, {}},
-      {"A", "A(x), the mass matrix of the dynamics A x' + b = 0", &o.A, {}},
-      {"g", "g(y, u) = grad_u H, the control equations", nullptr, o.g, false, controls},
-      {"dg_dy", "dg/dy", &o.dg_dy, {}, false, controls},
-      {"dg_du", "dg/du", &o.dg_du, {}, false, controls},
+      {"M", "M(y) = [[T, -A^T], [A, 0]], T = W^T - W (method.md section 2)", &o.M, {}, &equations, &y_names},
+      {"dMv_dy", "d(M(y) v)/dy for the midpoint Jacobian blocks (method.md section 3)", &o.dMv_dy, {}, &equations, &y_names},
+      {"n", "n(y, u) = (grad_x H, b) (method.md section 2)", nullptr, o.n_vec, &equations},
+      {"dn_dy", "dn/dy", &o.dn_dy, {}, &equations, &y_names},
+      {"dn_du", "dn/du", &o.dn_du, {}, &equations, &o.control_names},
+      {"A", "A(x), the mass matrix of the dynamics A x' + b = 0", &o.A, {}, &dynamics, &o.state_names},
+      {"g", "g(y, u) = grad_u H, the control equations", nullptr, o.g, &control_equations, nullptr, false, controls},
+      {"dg_dy", "dg/dy", &o.dg_dy, {}, &control_equations, &y_names, false, controls},
+      {"dg_du", "dg/du", &o.dg_du, {}, &control_equations, &o.control_names, false, controls},
   });
   if (!controls) {
     table << "  m.dg_dy = costate_pattern{0, " << 2 * o.n() << ", 0, nullptr, nullptr};\n";
     table << "  m.dg_du = costate_pattern{0, 0, 0, nullptr, nullptr};\n";
   }
   emit({
-      {"W", "W = d(A^T lambda)/dx, with lambda the NLP multipliers (abi.h)", &o.W, {}},
-      {"S_xx", "d2(lambda^T A(x) v)/dx2 for exact NLP Hessians (abi.h)", &o.S_xx, {}},
-      {"u_bounds", "control bounds: lower (m) then upper (m)", nullptr, bounds, false, controls, false},
-      {"u_closed", "the controls solving g(y, u) = 0 in closed form (method.md section 3)", nullptr, o.u_closed, false,
-       o.control_mode == ControlMode::kClosedForm},
-      {"lagrange", "the integrand f_p and its penalty part", nullptr, {o.lagrange, o.penalty}},
-      {"H", "H = f_p + lambda^T b, to compare candidate controls (the minimum principle)", nullptr, {o.H}},
+      {"W", "W = d(A^T lambda)/dx, with lambda the NLP multipliers (abi.h)", &o.W, {}, &momenta, &o.state_names},
+      {"S_xx", "d2(lambda^T A(x) v)/dx2 for exact NLP Hessians (abi.h)", &o.S_xx, {}, &o.state_names, &o.state_names},
+      {"u_bounds", "control bounds: lower (m) then upper (m)", nullptr, bounds, &bound_names, nullptr, false, controls, false},
+      {"u_closed", "the controls solving g(y, u) = 0 in closed form (method.md section 3)", nullptr, o.u_closed,
+       &o.control_names, nullptr, false, o.control_mode == ControlMode::kClosedForm},
+      {"lagrange", "the integrand f_p and its penalty part", nullptr, {o.lagrange, o.penalty}, &lagrange_names},
+      {"H", "H = f_p + lambda^T b, to compare candidate controls (the minimum principle)", nullptr, {o.H}, &h_names},
   });
   if (controls) {
     arrays << "static const int32_t control_periodic[] = {";
@@ -365,15 +419,18 @@ GeneratedSources Emitter::Emit() {
     table << "  m.control_periodic = control_periodic;\n";
   }
   emit({
-      {"guess", "the initial guess y(z), u(z) of the model file", nullptr, guess},
-      {"dH_dc", "d/dc (f_p + lambda^T (A x' + b)), x' = v: the parameter sensitivity integrand", nullptr, o.dH_dc},
-      {"bc", "boundary rows: x_i - L_i(rho), x_f - L_f(rho), transversality (method.md section 2)", nullptr, o.bc, true},
-      {"bc_y0", "d bc / d y_0", &o.bc_y0, {}, true},
-      {"bc_yN", "d bc / d y_N", &o.bc_yN, {}, true},
-      {"bc_rho", "d bc / d rho", &o.bc_rho, {}, true},
-      {"endpoint", "endpoint costs q_i, q_f", nullptr, {o.q_initial, o.q_final}, true},
-      {"param_guess", "the guess of the boundary parameters from the guessed end states", nullptr, o.param_guess, true},
-      {"dq_dc", "the boundary part of dJ/dc", nullptr, o.dq_dc, true},
+      {"guess", "the initial guess y(z), u(z) of the model file", nullptr, guess, &guess_names},
+      {"dH_dc", "d/dc (f_p + lambda^T (A x' + b)), x' = v: the parameter sensitivity integrand", nullptr, o.dH_dc,
+       &o.constant_names},
+      {"bc", "boundary rows: x_i - L_i(rho), x_f - L_f(rho), transversality (method.md section 2)", nullptr, o.bc,
+       &o.boundary_names, nullptr, true},
+      {"bc_y0", "d bc / d y_0", &o.bc_y0, {}, &o.boundary_names, &y_names, true},
+      {"bc_yN", "d bc / d y_N", &o.bc_yN, {}, &o.boundary_names, &y_names, true},
+      {"bc_rho", "d bc / d rho", &o.bc_rho, {}, &o.boundary_names, &o.param_names, true},
+      {"endpoint", "endpoint costs q_i, q_f", nullptr, {o.q_initial, o.q_final}, &endpoint_names, nullptr, true},
+      {"param_guess", "the guess of the boundary parameters from the guessed end states", nullptr, o.param_guess,
+       &o.param_names, nullptr, true},
+      {"dq_dc", "the boundary part of dJ/dc", nullptr, o.dq_dc, &o.constant_names, nullptr, true},
   });
 
   // Names and the table.

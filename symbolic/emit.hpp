@@ -22,9 +22,10 @@ class Emitter {
     std::vector<GiNaC::ex> values;
   };
   static Sparse ToSparse(const GiNaC::matrix& m);
-  // Emits `costate_<role>` (split into parts when large) and returns its name.
+  // Emits `costate_<role>` (split into parts when large) and returns its name. Each output line is
+  // commented with entry_names[i] (what it computes: an equation and an unknown).
   std::string Role(const std::string& role, const std::string& comment, const std::vector<GiNaC::ex>& outputs,
-                   bool boundary, bool check_finite = true);
+                   bool boundary, const std::vector<std::string>& entry_names, bool check_finite = true);
   std::string Header() const;
   void WriteFile(const std::string& name, const std::string& text);
 
@@ -32,6 +33,8 @@ class Emitter {
   GenerateOptions options_;
   std::string out_dir_;
   std::map<GiNaC::ex, std::string, GiNaC::ex_is_less> point_inputs_, boundary_inputs_;
+  // The comment opening every function: which entry of each input array is what.
+  std::string point_legend_, boundary_legend_;
   std::vector<std::string> files_, sources_;
   std::ostringstream declarations_;
 };

@@ -615,6 +615,24 @@ TEST_CASE("generated files name the model file and its hash", "[symbolic]") {
   CHECK(checked >= 10);
 }
 
+TEST_CASE("generated code names what it computes: a legend of the inputs and the row and column of each entry",
+          "[symbolic]") {
+  // bounded_control.yaml: x' = v, v' = u with u bounded; y = (x, v, lambda_x, lambda_v).
+  TempDir out;
+  Generate(ExamplePath("bounded_control.yaml"), out.path());
+  const std::string dn_dy = ReadFile(out.path() + "/dn_dy.cpp");
+  CHECK_THAT(dn_dy, Catch::Contains("  //   y: [0] x, [1] v, [2] lambda_x, [3] lambda_v\n"));
+  CHECK_THAT(dn_dy, Catch::Contains("  //   u: [0] u\n"));
+  // d(dynamics of x: x' - v)/dv = -1 and d(costate row of v: dH/dv = lambda_x)/d lambda_x = 1.
+  CHECK_THAT(dn_dy, Catch::Contains("  // row 2 (dynamics x), d/d v\n"));
+  CHECK_THAT(dn_dy, Catch::Contains("  // row 1 (costate v), d/d lambda_x\n"));
+  const std::string bc_y0 = ReadFile(out.path() + "/bc_y0.cpp");
+  CHECK_THAT(bc_y0, Catch::Contains("  //   rho: [0] x_final\n"));
+  CHECK_THAT(bc_y0, Catch::Contains("  // row 0 (initial x), d/d x\n"));
+  const std::string bounds = ReadFile(out.path() + "/u_bounds.cpp");
+  CHECK_THAT(bounds, Catch::Contains("  // upper bound of u\n"));
+}
+
 TEST_CASE("the Makefile header names the hash too", "[symbolic]") {
   TempDir out;
   const std::string model = ExamplePath("dadebo.yaml");
