@@ -149,6 +149,121 @@ std::string FlagName(int flag) {
   return s;
 }
 
+// The KINSOL objects for a solve from *z (which KINSOL iterates in directly), scaled by 1/w and
+// data->fscale, and the options set; kConverged when all went well, else the status and *why.
+SolveStatus CreateKinsol(const KinsolOptions& options, CallbackData* data, std::vector<double>* z, const std::vector<double>& w,
+                         KinsolObjects* objects, double* max_step_out, std::string* why) {
+  KinsolObjects& k = *objects;
+  const int n = static_cast<int>(z->size());
+  const SparsePattern& pattern = *data->pattern;
+  auto check = [&](int flag, const char* call) -> bool {
+    if (flag >= 0) return true;
+    *why = std::string(call) + " failed with " + FlagName(flag) + (data->errors.empty() ? "" : ": " + data->errors);
+    return false;
+  };
+  auto fail = [&](SolveStatus status, const char* message) {
+    *why = message;
+    return status;
+  };
+  if (SUNContext_Create(nullptr, &k.context) != 0 || !k.context) return fail(SolveStatus::kInternalError, "SUNContext_Create failed");
+  k.u = N_VMake_Serial(n, z->data(), k.context);  // KINSOL iterates in *z directly
+  k.u_scale = N_VNew_Serial(n, k.context);
+  k.f_scale = N_VNew_Serial(n, k.context);
+  k.matrix = SUNSparseMatrix(n, n, pattern.nnz(), CSC_MAT, k.context);
+  if (!k.u || !k.u_scale || !k.f_scale || !k.matrix) return fail(SolveStatus::kInternalError, "out of memory for KINSOL vectors");
+  k.linear_solver = SUNLinSol_KLU(k.u, k.matrix, k.context);
+  k.memory = KINCreate(k.context);
+  if (!k.linear_solver || !k.memory) return fail(SolveStatus::kInternalError, "SUNLinSol_KLU or KINCreate failed");
+  double* us = N_VGetArrayPointer(k.u_scale);
+  double* fs = N_VGetArrayPointer(k.f_scale);
+  double scaled_start = 0.0;
+  for (int i = 0; i < n; ++i) {
+    us[i] = 1.0 / w[i];
+    fs[i] = data->fscale[i];
+    scaled_start += ((*z)[i] * us[i]) * ((*z)[i] * us[i]);
+  }
+  // KINSOL's default maximum step, 1000 ||u_scale u0||_2, is 0 from a zero start (architecture.md).
+  // Even a "large" multiple of sqrt(n) is too small here: a costate that starts at 0 has the
+  // weight of its threshold (1e-6), so a first correction of O(1) is 1e6 in the scaled norm. The
+  // line search is the globalisation, so the default is no practical limit.
+  const double max_step = options.max_newton_step > 0.0
+                              ? options.max_newton_step
+                              : 1e30 * std::max(std::sqrt(static_cast<double>(n)), std::sqrt(scaled_start));
+  *max_step_out = max_step;
+  void* mem = k.memory;
+  const bool ok = check(KINSetErrHandlerFn(mem, ErrorHandler, data), "KINSetErrHandlerFn") &&
+                  check(KINSetInfoHandlerFn(mem, InfoHandler, data), "KINSetInfoHandlerFn") &&
+                  check(KINInit(mem, ResidualCallback, k.u), "KINInit") &&
+                  check(KINSetUserData(mem, data), "KINSetUserData") &&
+                  check(KINSetLinearSolver(mem, k.linear_solver, k.matrix), "KINSetLinearSolver") &&
+                  check(KINSetJacFn(mem, JacobianCallback), "KINSetJacFn") &&
+                  // Exact Newton: a fresh Jacobian every iteration (KINSOL's default is 10).
+                  check(KINSetMaxSetupCalls(mem, options.max_setup_calls), "KINSetMaxSetupCalls") &&
+                  check(KINSetNumMaxIters(mem, options.max_iterations), "KINSetNumMaxIters") &&
+                  check(KINSetFuncNormTol(mem, options.function_tolerance), "KINSetFuncNormTol") &&
+                  check(KINSetScaledStepTol(mem, options.step_tolerance), "KINSetScaledStepTol") &&
+                  check(KINSetMaxNewtonStep(mem, max_step), "KINSetMaxNewtonStep") &&
+                  check(KINSetMaxBetaFails(mem, options.max_beta_fails), "KINSetMaxBetaFails") &&
+                  check(KINSetPrintLevel(mem, options.kinsol_print_level), "KINSetPrintLevel");
+  return ok ? SolveStatus::kConverged : SolveStatus::kInvalidInput;
+}
+
+// Our status and message for KINSOL's flag (KinsolFlagToStatus), refined where the flag alone does
+// not decide: a stalled line search at a root, a singular Jacobian and its column, a callback failure.
+std::pair<SolveStatus, std::string> Explain(int flag, const KinsolOptions& options, const CallbackData& data, const KinsolObjects& k,
+                                            long last_linear_flag, const NonlinearSystem& system, double final_scaled_residual) {
+  const int n = system.Size();
+  SolveStatus status = KinsolFlagToStatus(flag);
+  std::string message = FlagName(flag) + ": ";
+  switch (flag) {
+    case KIN_SUCCESS: message += "||fscale F||_inf <= " + Format(options.function_tolerance); break;
+    case KIN_INITIAL_GUESS_OK: message += "the start point already satisfies the tolerance"; break;
+    case KIN_STEP_LT_STPTOL:
+    case KIN_WARNING:
+    case KIN_LINESEARCH_NONCONV: {
+      const char* what = flag == KIN_LINESEARCH_NONCONV ? "the line search found no sufficiently distinct iterate"
+                                                        : "the scaled step fell below step_tolerance";
+      if (final_scaled_residual <= options.accept_residual) {
+        status = SolveStatus::kConverged;
+        message += std::string(what) + " at a root: scaled residual " + Format(final_scaled_residual) +
+                   " <= accept_residual (function_tolerance is below the rounding level)";
+      } else {
+        status = SolveStatus::kNoProgress;
+        message += std::string(what) + " with the scaled residual at " + Format(final_scaled_residual) +
+                   " (stalled)";
+      }
+      break;
+    }
+    case KIN_LSETUP_FAIL: {
+      if (data.jacobian_failed) {
+        status = SolveStatus::kEvaluationFailed;
+        message += "the Jacobian could not be evaluated: " + data.last_failure.message;
+        break;
+      }
+      const sun_klu_common* common = SUNLinSol_KLUGetCommon(k.linear_solver);
+      if (common && common->status == KLU_SINGULAR) {
+        status = SolveStatus::kSingularJacobian;
+        const long column = static_cast<long>(common->singular_col);
+        message += "KLU found the Jacobian singular";
+        if (column >= 0 && column < n) message += ": no pivot for " + system.UnknownName(static_cast<int>(column)) +
+                                                  " (column " + std::to_string(column) + ")";
+        break;
+      }
+      message += "the linear solver setup failed (flag " + std::to_string(last_linear_flag) + ")";
+      break;
+    }
+    case KIN_SYSFUNC_FAIL:
+    case KIN_FIRST_SYSFUNC_ERR:
+    case KIN_REPTD_SYSFUNC_ERR:
+      message += data.last_failure.message.empty() ? data.errors : data.last_failure.message;
+      break;
+    default:
+      message += data.errors.empty() ? std::string(Describe(status)) : data.errors;
+      break;
+  }
+  return {status, message};
+}
+
 }  // namespace
 
 bool KinsolBackend::Available(std::string* reason) const {
@@ -215,52 +330,10 @@ SolveResult KinsolBackend::DoSolve(NonlinearSystem& system, std::vector<double>*
   }
 
   KinsolObjects k;
-  auto check = [&](int flag, const char* call) -> bool {
-    if (flag >= 0) return true;
-    why = std::string(call) + " failed with " + FlagName(flag) + (data.errors.empty() ? "" : ": " + data.errors);
-    return false;
-  };
-  if (SUNContext_Create(nullptr, &k.context) != 0 || !k.context)
-    return finish(SolveStatus::kInternalError, "SUNContext_Create failed");
-  k.u = N_VMake_Serial(n, z->data(), k.context);  // KINSOL iterates in *z directly
-  k.u_scale = N_VNew_Serial(n, k.context);
-  k.f_scale = N_VNew_Serial(n, k.context);
-  k.matrix = SUNSparseMatrix(n, n, pattern.nnz(), CSC_MAT, k.context);
-  if (!k.u || !k.u_scale || !k.f_scale || !k.matrix) return finish(SolveStatus::kInternalError, "out of memory for KINSOL vectors");
-  k.linear_solver = SUNLinSol_KLU(k.u, k.matrix, k.context);
-  k.memory = KINCreate(k.context);
-  if (!k.linear_solver || !k.memory) return finish(SolveStatus::kInternalError, "SUNLinSol_KLU or KINCreate failed");
-  double* us = N_VGetArrayPointer(k.u_scale);
-  double* fs = N_VGetArrayPointer(k.f_scale);
-  double scaled_start = 0.0;
-  for (int i = 0; i < n; ++i) {
-    us[i] = 1.0 / w[i];
-    fs[i] = data.fscale[i];
-    scaled_start += ((*z)[i] * us[i]) * ((*z)[i] * us[i]);
-  }
-  // KINSOL's default maximum step, 1000 ||u_scale u0||_2, is 0 from a zero start (architecture.md).
-  // Even a "large" multiple of sqrt(n) is too small here: a costate that starts at 0 has the
-  // weight of its threshold (1e-6), so a first correction of O(1) is 1e6 in the scaled norm. The
-  // line search is the globalisation, so the default is no practical limit.
-  const double max_step = options_.max_newton_step > 0.0
-                              ? options_.max_newton_step
-                              : 1e30 * std::max(std::sqrt(static_cast<double>(n)), std::sqrt(scaled_start));
+  double max_step = 0.0;
+  if (const SolveStatus st = CreateKinsol(options_, &data, z, w, &k, &max_step, &why); st != SolveStatus::kConverged)
+    return finish(st, why);
   void* mem = k.memory;
-  const bool ok = check(KINSetErrHandlerFn(mem, ErrorHandler, &data), "KINSetErrHandlerFn") &&
-                  check(KINSetInfoHandlerFn(mem, InfoHandler, &data), "KINSetInfoHandlerFn") &&
-                  check(KINInit(mem, ResidualCallback, k.u), "KINInit") &&
-                  check(KINSetUserData(mem, &data), "KINSetUserData") &&
-                  check(KINSetLinearSolver(mem, k.linear_solver, k.matrix), "KINSetLinearSolver") &&
-                  check(KINSetJacFn(mem, JacobianCallback), "KINSetJacFn") &&
-                  // Exact Newton: a fresh Jacobian every iteration (KINSOL's default is 10).
-                  check(KINSetMaxSetupCalls(mem, options_.max_setup_calls), "KINSetMaxSetupCalls") &&
-                  check(KINSetNumMaxIters(mem, options_.max_iterations), "KINSetNumMaxIters") &&
-                  check(KINSetFuncNormTol(mem, options_.function_tolerance), "KINSetFuncNormTol") &&
-                  check(KINSetScaledStepTol(mem, options_.step_tolerance), "KINSetScaledStepTol") &&
-                  check(KINSetMaxNewtonStep(mem, max_step), "KINSetMaxNewtonStep") &&
-                  check(KINSetMaxBetaFails(mem, options_.max_beta_fails), "KINSetMaxBetaFails") &&
-                  check(KINSetPrintLevel(mem, options_.kinsol_print_level), "KINSetPrintLevel");
-  if (!ok) return finish(SolveStatus::kInvalidInput, why);
 
   const int strategy = options_.globalisation == KinsolGlobalisation::kNone ? KIN_NONE : KIN_LINESEARCH;
   int flag = KIN_MEM_NULL;
@@ -312,54 +385,7 @@ SolveResult KinsolBackend::DoSolve(NonlinearSystem& system, std::vector<double>*
   result.report = report.str();
 
   // Our status (KinsolFlagToStatus), refined where KINSOL's flag alone does not decide.
-  SolveStatus status = KinsolFlagToStatus(flag);
-  std::string message = result.backend_code_name + ": ";
-  switch (flag) {
-    case KIN_SUCCESS: message += "||fscale F||_inf <= " + Format(options_.function_tolerance); break;
-    case KIN_INITIAL_GUESS_OK: message += "the start point already satisfies the tolerance"; break;
-    case KIN_STEP_LT_STPTOL:
-    case KIN_WARNING:
-    case KIN_LINESEARCH_NONCONV: {
-      const char* what = flag == KIN_LINESEARCH_NONCONV ? "the line search found no sufficiently distinct iterate"
-                                                        : "the scaled step fell below step_tolerance";
-      if (result.final_scaled_residual <= options_.accept_residual) {
-        status = SolveStatus::kConverged;
-        message += std::string(what) + " at a root: scaled residual " + Format(result.final_scaled_residual) +
-                   " <= accept_residual (function_tolerance is below the rounding level)";
-      } else {
-        status = SolveStatus::kNoProgress;
-        message += std::string(what) + " with the scaled residual at " + Format(result.final_scaled_residual) +
-                   " (stalled)";
-      }
-      break;
-    }
-    case KIN_LSETUP_FAIL: {
-      if (data.jacobian_failed) {
-        status = SolveStatus::kEvaluationFailed;
-        message += "the Jacobian could not be evaluated: " + data.last_failure.message;
-        break;
-      }
-      const sun_klu_common* common = SUNLinSol_KLUGetCommon(k.linear_solver);
-      if (common && common->status == KLU_SINGULAR) {
-        status = SolveStatus::kSingularJacobian;
-        const long column = static_cast<long>(common->singular_col);
-        message += "KLU found the Jacobian singular";
-        if (column >= 0 && column < n) message += ": no pivot for " + system.UnknownName(static_cast<int>(column)) +
-                                                  " (column " + std::to_string(column) + ")";
-        break;
-      }
-      message += "the linear solver setup failed (flag " + std::to_string(last_linear_flag) + ")";
-      break;
-    }
-    case KIN_SYSFUNC_FAIL:
-    case KIN_FIRST_SYSFUNC_ERR:
-    case KIN_REPTD_SYSFUNC_ERR:
-      message += data.last_failure.message.empty() ? data.errors : data.last_failure.message;
-      break;
-    default:
-      message += data.errors.empty() ? std::string(Describe(status)) : data.errors;
-      break;
-  }
+  const auto [status, message] = Explain(flag, options_, data, k, last_linear_flag, system, result.final_scaled_residual);
   if (print_level_ >= 1 && log_)
     *log_ << "kinsol: " << ToString(status) << " (" << result.backend_code_name << ") after " << iterations
           << " iterations, scaled residual " << Format(result.final_scaled_residual) << "\n";
