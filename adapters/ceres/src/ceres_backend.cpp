@@ -255,6 +255,70 @@ class Monitor final : public ceres::IterationCallback {
 
 bool Contains(const std::string& text, const char* part) { return text.find(part) != std::string::npos; }
 
+// Per residual block: the parameter blocks it touches (sorted) and the Jacobian entries it copies.
+void RowBlockEntries(const SparsePattern& pattern, const BlockStructure& blocks, std::vector<std::vector<int>>* touched_out,
+                     std::vector<std::vector<RowBlockCost::Entry>>* entries_out) {
+  const int n = pattern.cols;
+  std::vector<int> param_of(n), col_in(n), block_of_row(n), row_in(n);
+  for (size_t b = 0; b < blocks.param_offset.size(); ++b)
+    for (int i = 0; i < blocks.param_size[b]; ++i) {
+      param_of[blocks.param_offset[b] + i] = static_cast<int>(b);
+      col_in[blocks.param_offset[b] + i] = i;
+    }
+  for (size_t b = 0; b < blocks.row_offset.size(); ++b)
+    for (int i = 0; i < blocks.row_count[b]; ++i) {
+      block_of_row[blocks.row_offset[b] + i] = static_cast<int>(b);
+      row_in[blocks.row_offset[b] + i] = i;
+    }
+  const size_t num_row_blocks = blocks.row_offset.size();
+  std::vector<std::vector<int>>& touched = *touched_out;
+  touched.assign(num_row_blocks, {});
+  for (int j = 0; j < n; ++j)
+    for (int p = pattern.col_ptr[j]; p < pattern.col_ptr[j + 1]; ++p) {
+      std::vector<int>& t = touched[block_of_row[pattern.row_index[p]]];
+      const int pb = param_of[j];
+      if (std::find(t.begin(), t.end(), pb) == t.end()) t.push_back(pb);
+    }
+  for (auto& t : touched) std::sort(t.begin(), t.end());
+  std::vector<std::vector<RowBlockCost::Entry>>& entries = *entries_out;
+  entries.assign(num_row_blocks, {});
+  for (int j = 0; j < n; ++j)
+    for (int p = pattern.col_ptr[j]; p < pattern.col_ptr[j + 1]; ++p) {
+      const int i = pattern.row_index[p];
+      const int rb = block_of_row[i];
+      const std::vector<int>& t = touched[rb];
+      const int local_block = static_cast<int>(std::lower_bound(t.begin(), t.end(), param_of[j]) - t.begin());
+      entries[rb].push_back({p, row_in[i], local_block, col_in[j]});
+    }
+
+}
+
+// Ceres' options from ours: trust region, linear solver, tolerances, invalid-step patience.
+ceres::Solver::Options SolverOptions(const CeresOptions& options) {
+  ceres::Solver::Options opts;
+  opts.minimizer_type = ceres::TRUST_REGION;
+  opts.trust_region_strategy_type =
+      options.trust_region_strategy == "dogleg" ? ceres::DOGLEG : ceres::LEVENBERG_MARQUARDT;
+  opts.linear_solver_type =
+      options.linear_solver == "dense_qr" ? ceres::DENSE_QR : ceres::SPARSE_NORMAL_CHOLESKY;
+  opts.sparse_linear_algebra_library_type = ceres::SUITE_SPARSE;
+  opts.max_num_iterations = options.max_iterations;
+  opts.function_tolerance = options.function_tolerance;
+  opts.gradient_tolerance = options.gradient_tolerance;
+  opts.parameter_tolerance = options.parameter_tolerance;
+  opts.initial_trust_region_radius = options.initial_trust_region_radius;
+  opts.max_trust_region_radius = std::max(opts.max_trust_region_radius, options.initial_trust_region_radius);
+  opts.jacobi_scaling = options.jacobi_scaling;
+  opts.use_nonmonotonic_steps = options.nonmonotonic_steps;
+  // Trial points the system cannot evaluate (non-finite, domain errors) shrink the region; allow
+  // more of them in a row than Ceres' default 5 before FAILURE.
+  opts.max_num_consecutive_invalid_steps = 20;
+  opts.num_threads = 1;  // the discretisation is not thread-safe (its control warm starts)
+  opts.logging_type = ceres::SILENT;
+  opts.minimizer_progress_to_stdout = false;
+  return opts;
+}
+
 }  // namespace
 
 bool CeresBackend::Available(std::string* reason) const {
@@ -309,35 +373,10 @@ SolveResult CeresBackend::DoSolve(NonlinearSystem& system, std::vector<double>* 
 
   // Blocks and, per residual block, the Jacobian entries it copies.
   const BlockStructure blocks = MakeBlocks(system, options_.scalar_blocks);
-  std::vector<int> param_of(n), col_in(n), block_of_row(n), row_in(n);
-  for (size_t b = 0; b < blocks.param_offset.size(); ++b)
-    for (int i = 0; i < blocks.param_size[b]; ++i) {
-      param_of[blocks.param_offset[b] + i] = static_cast<int>(b);
-      col_in[blocks.param_offset[b] + i] = i;
-    }
-  for (size_t b = 0; b < blocks.row_offset.size(); ++b)
-    for (int i = 0; i < blocks.row_count[b]; ++i) {
-      block_of_row[blocks.row_offset[b] + i] = static_cast<int>(b);
-      row_in[blocks.row_offset[b] + i] = i;
-    }
-  const size_t num_row_blocks = blocks.row_offset.size();
-  std::vector<std::vector<int>> touched(num_row_blocks);  // parameter blocks, sorted
-  for (int j = 0; j < n; ++j)
-    for (int p = pattern.col_ptr[j]; p < pattern.col_ptr[j + 1]; ++p) {
-      std::vector<int>& t = touched[block_of_row[pattern.row_index[p]]];
-      const int pb = param_of[j];
-      if (std::find(t.begin(), t.end(), pb) == t.end()) t.push_back(pb);
-    }
-  for (auto& t : touched) std::sort(t.begin(), t.end());
-  std::vector<std::vector<RowBlockCost::Entry>> entries(num_row_blocks);
-  for (int j = 0; j < n; ++j)
-    for (int p = pattern.col_ptr[j]; p < pattern.col_ptr[j + 1]; ++p) {
-      const int i = pattern.row_index[p];
-      const int rb = block_of_row[i];
-      const std::vector<int>& t = touched[rb];
-      const int local_block = static_cast<int>(std::lower_bound(t.begin(), t.end(), param_of[j]) - t.begin());
-      entries[rb].push_back({p, row_in[i], local_block, col_in[j]});
-    }
+  std::vector<std::vector<int>> touched;  // per row block: its parameter blocks, sorted
+  std::vector<std::vector<RowBlockCost::Entry>> entries;
+  RowBlockEntries(pattern, blocks, &touched, &entries);
+  const size_t num_row_blocks = touched.size();
 
   ceres::Problem::Options problem_options;
   problem_options.evaluation_callback = &shared;
@@ -357,27 +396,7 @@ SolveResult CeresBackend::DoSolve(NonlinearSystem& system, std::vector<double>* 
   }
 
   Monitor monitor(&shared, options_.residual_tolerance, log_, print_level_, start);
-  ceres::Solver::Options opts;
-  opts.minimizer_type = ceres::TRUST_REGION;
-  opts.trust_region_strategy_type =
-      options_.trust_region_strategy == "dogleg" ? ceres::DOGLEG : ceres::LEVENBERG_MARQUARDT;
-  opts.linear_solver_type =
-      options_.linear_solver == "dense_qr" ? ceres::DENSE_QR : ceres::SPARSE_NORMAL_CHOLESKY;
-  opts.sparse_linear_algebra_library_type = ceres::SUITE_SPARSE;
-  opts.max_num_iterations = options_.max_iterations;
-  opts.function_tolerance = options_.function_tolerance;
-  opts.gradient_tolerance = options_.gradient_tolerance;
-  opts.parameter_tolerance = options_.parameter_tolerance;
-  opts.initial_trust_region_radius = options_.initial_trust_region_radius;
-  opts.max_trust_region_radius = std::max(opts.max_trust_region_radius, options_.initial_trust_region_radius);
-  opts.jacobi_scaling = options_.jacobi_scaling;
-  opts.use_nonmonotonic_steps = options_.nonmonotonic_steps;
-  // Trial points the system cannot evaluate (non-finite, domain errors) shrink the region; allow
-  // more of them in a row than Ceres' default 5 before FAILURE.
-  opts.max_num_consecutive_invalid_steps = 20;
-  opts.num_threads = 1;  // the discretisation is not thread-safe (its control warm starts)
-  opts.logging_type = ceres::SILENT;
-  opts.minimizer_progress_to_stdout = false;
+  ceres::Solver::Options opts = SolverOptions(options_);
   opts.callbacks.push_back(&monitor);
   if (!opts.IsValid(&why)) return finish(SolveStatus::kInvalidInput, "Ceres options: " + why);
 
