@@ -217,7 +217,9 @@ std::vector<double> ControlHint(const Solution& s, const Problem& problem, doubl
 
 }  // namespace
 
-ShootingReport ShootingVerification::Run(const Solution& solution) {
+// InputError unless the solution is one of this model on its domain, with the controls frozen
+// controls need.
+void ShootingVerification::CheckSolution(const Solution& solution) const {
   const int n = problem_.NumStates(), ny = 2 * n;
   if (solution.state_names != problem_.StateNames())
     throw InputError("the solution's states do not match model '" + problem_.Name() + "'");
@@ -249,142 +251,153 @@ ShootingReport ShootingVerification::Run(const Solution& solution) {
       if (!given) throw InputError("frozen controls need the solution's midpoint values of control '" + name + "' on every interval");
     }
   }
+}
 
+// Integrates window [k0, k0 + window] from node k0's y and measures the scaled defect at each node
+// against the solution; *sum_sq and *count collect the squares for the RMS.
+ShootingWindow ShootingVerification::IntegrateWindow(Integrator& in, const Solution& solution, int k0, int index, double* sum_sq,
+                                                     long* count) const {
+  const int ny = 2 * problem_.NumStates(), intervals = solution.Intervals(), m = options_.window;
+  std::vector<double> y0(ny), yp0(ny);
+  ShootingWindow w;
+  w.index = index;
+  w.first_node = k0;
+  w.last_node = std::min(k0 + m, intervals);
+  w.z_begin = solution.nodes[w.first_node];
+  w.z_end = solution.nodes[w.last_node];
+  const std::string label = "window " + std::to_string(w.index) + " (nodes " + std::to_string(w.first_node) + "-" +
+                            std::to_string(w.last_node) + ", " + in.model.PointLabel(w.z_begin) + " .. " +
+                            Num(w.z_end) + ")";
+  in.last_eval_error.clear();
+  in.last_input_error.clear();
+  in.last_idas_error.clear();
+  std::copy(solution.y.begin() + static_cast<size_t>(k0) * ny, solution.y.begin() + static_cast<size_t>(k0 + 1) * ny, y0.begin());
+  const std::vector<double> hint = ControlHint(solution, problem_, w.z_begin);
+  in.model.SetControlHint(hint.data());
+  in.model.SetControlWarmStart(hint.data());
+  w.failed_at = w.z_begin;
+  // frozen_controls: interval k's midpoint controls (ControlHint at the midpoint is exactly them).
+  auto freeze = [&](int k) {
+    if (!options_.frozen_controls) return;
+    const std::vector<double> u = ControlHint(solution, problem_, 0.5 * (solution.nodes[k] + solution.nodes[k + 1]));
+    in.model.SetFrozenControls(u.data());
+  };
+  auto consistent_start = [&](double z, const std::vector<double>& y, std::vector<double>* yp) {
+    EvalStatus status;
+    try {
+      status = in.model.ConsistentDerivative(z, y.data(), yp->data());
+    } catch (const std::exception& e) {
+      status.code = -1;
+      status.message = e.what();
+    }
+    return status;
+  };
+  freeze(k0);
+  EvalStatus st = consistent_start(w.z_begin, y0, &yp0);
+  if (!st.ok()) {
+    w.flag = "EVALUATION";
+    w.message = label + ": cannot start: " + st.message;
+  } else {
+    int flag = in.Start(w.z_begin, w.z_end, y0, yp0, options_);
+    if (flag < 0) {
+      w.flag = FlagName(flag);
+      w.message = label + ": IDAS setup failed with " + w.flag + (in.last_idas_error.empty() ? "" : ": " + in.last_idas_error);
+    }
+    double sq = 0.0;
+    int values = 0;
+    long steps = 0, residual_evaluations = 0, jacobian_evaluations = 0;
+    auto collect_counters = [&]() {  // IDAReInit resets them
+      long v = 0;
+      if (IDAGetNumSteps(in.mem, &v) == IDA_SUCCESS) steps += v;
+      if (IDAGetNumResEvals(in.mem, &v) == IDA_SUCCESS) residual_evaluations += v;
+      if (IDAGetNumJacEvals(in.mem, &v) == IDA_SUCCESS) jacobian_evaluations += v;
+    };
+    for (int j = w.first_node + 1; flag >= 0 && j <= w.last_node; ++j) {
+      in.model.SetControlHint(ControlHint(solution, problem_, solution.nodes[j]).data());
+      if (options_.frozen_controls && j > w.first_node + 1) {
+        // The frozen controls jump at the node: restart IDAS there from the integrated y.
+        collect_counters();
+        freeze(j - 1);
+        const double* current = N_VGetArrayPointer(in.yy);
+        std::vector<double> y_node(current, current + ny), yp_node(ny);
+        const EvalStatus restart = consistent_start(solution.nodes[j - 1], y_node, &yp_node);
+        if (!restart.ok()) {
+          w.flag = "EVALUATION";
+          w.message = label + ": cannot restart at node " + std::to_string(j - 1) + ": " + restart.message;
+          flag = -1;
+          break;
+        }
+        if ((flag = in.Start(solution.nodes[j - 1], w.z_end, y_node, yp_node, options_)) < 0) {
+          w.flag = FlagName(flag);
+          w.message = label + ": IDAS restart failed with " + w.flag;
+          break;
+        }
+      }
+      realtype tret = w.z_begin;
+      flag = IDASolve(in.mem, solution.nodes[j], &tret, in.yy, in.yp, IDA_NORMAL);
+      if (flag < 0) {
+        realtype tcur = tret;
+        IDAGetCurrentTime(in.mem, &tcur);
+        w.failed_at = tcur;
+        w.flag = FlagName(flag);
+        w.message = label + ": IDAS failed with " + w.flag + " at " + in.model.PointLabel(tcur) +
+                    (in.last_idas_error.empty() ? "" : " (" + in.last_idas_error + ")") +
+                    (!in.last_eval_error.empty()    ? "; last evaluation failure: " + in.last_eval_error
+                     : !in.last_input_error.empty() ? "; " + in.last_input_error
+                                                    : std::string());
+        break;
+      }
+      const double* ys = N_VGetArrayPointer(in.yy);
+      const double* yc = solution.y.data() + static_cast<size_t>(j) * ny;
+      double node_max = 0.0;
+      for (int c = 0; c < ny; ++c) {
+        const double d = std::fabs(ys[c] - yc[c]) / std::max(1.0, std::fabs(yc[c]));
+        if (!std::isfinite(d)) {
+          w.flag = "NONFINITE";
+          w.message = label + ": the integrated " + YName(problem_, c) + " is not finite at node " + std::to_string(j);
+          flag = -1;
+          break;
+        }
+        sq += d * d;
+        ++values;
+        node_max = std::max(node_max, d);
+        if (d > w.max_defect || w.worst_component < 0) {
+          w.max_defect = std::max(w.max_defect, d);
+          w.worst_node = j;
+          w.worst_component = c;
+        }
+      }
+      if (flag < 0) break;
+      ++w.compared_nodes;
+      w.failed_at = solution.nodes[j];
+      if (j == w.last_node) w.end_defect = node_max;
+    }
+    collect_counters();
+    w.steps = steps;
+    w.residual_evaluations = residual_evaluations;
+    w.jacobian_evaluations = jacobian_evaluations;
+    if (flag >= 0) {
+      w.ok = true;
+      w.flag = "IDA_SUCCESS";
+      w.rms_defect = values > 0 ? std::sqrt(sq / values) : 0.0;
+      *sum_sq += sq;
+      *count += values;
+      if (w.worst_component >= 0) w.worst_name = YName(problem_, w.worst_component);
+    }
+  }
+  return w;
+}
+
+ShootingReport ShootingVerification::Run(const Solution& solution) {
+  CheckSolution(solution);
   ShootingReport report;
   report.options = options_;
   report.threshold = options_.threshold;
   Integrator in(problem_, constants_, &data_, options_);
-  const int m = options_.window;
   double sum_sq = 0.0;
   long count = 0;
-  std::vector<double> y0(ny), yp0(ny);
-  for (int k0 = 0; k0 < intervals; k0 += m) {
-    ShootingWindow w;
-    w.index = static_cast<int>(report.windows.size());
-    w.first_node = k0;
-    w.last_node = std::min(k0 + m, intervals);
-    w.z_begin = solution.nodes[w.first_node];
-    w.z_end = solution.nodes[w.last_node];
-    const std::string label = "window " + std::to_string(w.index) + " (nodes " + std::to_string(w.first_node) + "-" +
-                              std::to_string(w.last_node) + ", " + in.model.PointLabel(w.z_begin) + " .. " +
-                              Num(w.z_end) + ")";
-    in.last_eval_error.clear();
-    in.last_input_error.clear();
-    in.last_idas_error.clear();
-    std::copy(solution.y.begin() + static_cast<size_t>(k0) * ny, solution.y.begin() + static_cast<size_t>(k0 + 1) * ny, y0.begin());
-    const std::vector<double> hint = ControlHint(solution, problem_, w.z_begin);
-    in.model.SetControlHint(hint.data());
-    in.model.SetControlWarmStart(hint.data());
-    w.failed_at = w.z_begin;
-    // frozen_controls: interval k's midpoint controls (ControlHint at the midpoint is exactly them).
-    auto freeze = [&](int k) {
-      if (!options_.frozen_controls) return;
-      const std::vector<double> u = ControlHint(solution, problem_, 0.5 * (solution.nodes[k] + solution.nodes[k + 1]));
-      in.model.SetFrozenControls(u.data());
-    };
-    auto consistent_start = [&](double z, const std::vector<double>& y, std::vector<double>* yp) {
-      EvalStatus status;
-      try {
-        status = in.model.ConsistentDerivative(z, y.data(), yp->data());
-      } catch (const std::exception& e) {
-        status.code = -1;
-        status.message = e.what();
-      }
-      return status;
-    };
-    freeze(k0);
-    EvalStatus st = consistent_start(w.z_begin, y0, &yp0);
-    if (!st.ok()) {
-      w.flag = "EVALUATION";
-      w.message = label + ": cannot start: " + st.message;
-    } else {
-      int flag = in.Start(w.z_begin, w.z_end, y0, yp0, options_);
-      if (flag < 0) {
-        w.flag = FlagName(flag);
-        w.message = label + ": IDAS setup failed with " + w.flag + (in.last_idas_error.empty() ? "" : ": " + in.last_idas_error);
-      }
-      double sq = 0.0;
-      int values = 0;
-      long steps = 0, residual_evaluations = 0, jacobian_evaluations = 0;
-      auto collect_counters = [&]() {  // IDAReInit resets them
-        long v = 0;
-        if (IDAGetNumSteps(in.mem, &v) == IDA_SUCCESS) steps += v;
-        if (IDAGetNumResEvals(in.mem, &v) == IDA_SUCCESS) residual_evaluations += v;
-        if (IDAGetNumJacEvals(in.mem, &v) == IDA_SUCCESS) jacobian_evaluations += v;
-      };
-      for (int j = w.first_node + 1; flag >= 0 && j <= w.last_node; ++j) {
-        in.model.SetControlHint(ControlHint(solution, problem_, solution.nodes[j]).data());
-        if (options_.frozen_controls && j > w.first_node + 1) {
-          // The frozen controls jump at the node: restart IDAS there from the integrated y.
-          collect_counters();
-          freeze(j - 1);
-          const double* current = N_VGetArrayPointer(in.yy);
-          std::vector<double> y_node(current, current + ny), yp_node(ny);
-          const EvalStatus restart = consistent_start(solution.nodes[j - 1], y_node, &yp_node);
-          if (!restart.ok()) {
-            w.flag = "EVALUATION";
-            w.message = label + ": cannot restart at node " + std::to_string(j - 1) + ": " + restart.message;
-            flag = -1;
-            break;
-          }
-          if ((flag = in.Start(solution.nodes[j - 1], w.z_end, y_node, yp_node, options_)) < 0) {
-            w.flag = FlagName(flag);
-            w.message = label + ": IDAS restart failed with " + w.flag;
-            break;
-          }
-        }
-        realtype tret = w.z_begin;
-        flag = IDASolve(in.mem, solution.nodes[j], &tret, in.yy, in.yp, IDA_NORMAL);
-        if (flag < 0) {
-          realtype tcur = tret;
-          IDAGetCurrentTime(in.mem, &tcur);
-          w.failed_at = tcur;
-          w.flag = FlagName(flag);
-          w.message = label + ": IDAS failed with " + w.flag + " at " + in.model.PointLabel(tcur) +
-                      (in.last_idas_error.empty() ? "" : " (" + in.last_idas_error + ")") +
-                      (!in.last_eval_error.empty()    ? "; last evaluation failure: " + in.last_eval_error
-                       : !in.last_input_error.empty() ? "; " + in.last_input_error
-                                                      : std::string());
-          break;
-        }
-        const double* ys = N_VGetArrayPointer(in.yy);
-        const double* yc = solution.y.data() + static_cast<size_t>(j) * ny;
-        double node_max = 0.0;
-        for (int c = 0; c < ny; ++c) {
-          const double d = std::fabs(ys[c] - yc[c]) / std::max(1.0, std::fabs(yc[c]));
-          if (!std::isfinite(d)) {
-            w.flag = "NONFINITE";
-            w.message = label + ": the integrated " + YName(problem_, c) + " is not finite at node " + std::to_string(j);
-            flag = -1;
-            break;
-          }
-          sq += d * d;
-          ++values;
-          node_max = std::max(node_max, d);
-          if (d > w.max_defect || w.worst_component < 0) {
-            w.max_defect = std::max(w.max_defect, d);
-            w.worst_node = j;
-            w.worst_component = c;
-          }
-        }
-        if (flag < 0) break;
-        ++w.compared_nodes;
-        w.failed_at = solution.nodes[j];
-        if (j == w.last_node) w.end_defect = node_max;
-      }
-      collect_counters();
-      w.steps = steps;
-      w.residual_evaluations = residual_evaluations;
-      w.jacobian_evaluations = jacobian_evaluations;
-      if (flag >= 0) {
-        w.ok = true;
-        w.flag = "IDA_SUCCESS";
-        w.rms_defect = values > 0 ? std::sqrt(sq / values) : 0.0;
-        sum_sq += sq;
-        count += values;
-        if (w.worst_component >= 0) w.worst_name = YName(problem_, w.worst_component);
-      }
-    }
+  for (int k0 = 0; k0 < solution.Intervals(); k0 += options_.window) {
+    ShootingWindow w = IntegrateWindow(in, solution, k0, static_cast<int>(report.windows.size()), &sum_sq, &count);
     if (w.ok) {
       if (report.worst_window < 0 || w.max_defect > report.max_defect) {
         report.max_defect = w.max_defect;

@@ -130,6 +130,8 @@ class ShootingVerification {
 
  private:
   struct Integrator;
+  void CheckSolution(const Solution& solution) const;
+  ShootingWindow IntegrateWindow(Integrator& in, const Solution& solution, int k0, int index, double* sum_sq, long* count) const;
   double BoundaryResidual(const Solution& solution, std::string* worst) const;
   Problem problem_;
   std::vector<double> constants_;
