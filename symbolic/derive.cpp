@@ -125,10 +125,12 @@ bool PeriodicIn(const ex& e, const realsymbol& u) {
 
 }  // namespace
 
-void DeriveConditions(Ocp& ocp) {
-  const int n = ocp.n(), m = ocp.m(), r = ocp.r();
-  const std::vector<realsymbol> y = Concat(ocp.x, ocp.lambda);
+namespace {
 
+// H, the control equations g = dH/du and dg/du, the angle controls, how the controls are found
+// (closed form or the inner Newton) and the inner Newton's homotopy term.
+void DeriveHamiltonian(Ocp& ocp) {
+  const int n = ocp.n(), m = ocp.m();
   // H = f_p + lambda^T b
   auto hamiltonian = [&] {
     ocp.H = ocp.lagrange;
@@ -174,6 +176,13 @@ void DeriveConditions(Ocp& ocp) {
     hamiltonian();
   }
 
+}
+
+// The structure of the implicit form: W, T, M, S_xx, n(y, u) and the Jacobian blocks of the
+// midpoint scheme.
+void DeriveStructure(Ocp& ocp) {
+  const int n = ocp.n();
+  const std::vector<realsymbol> y = Concat(ocp.x, ocp.lambda);
   // W_jk = d(A^T lambda)_j / dx_k, T = W^T - W (Jacobian layout, method.md section 2).
   std::vector<ex> At_lambda(n, 0);
   for (int i = 0; i < n; ++i)
@@ -215,6 +224,12 @@ void DeriveConditions(Ocp& ocp) {
   ocp.dn_du = Jacobian(ocp.n_vec, ocp.u);
   ocp.dg_dy = Jacobian(ocp.g, y);
 
+}
+
+// The boundary rows and their Jacobians; the eliminated multipliers nu0, nuN and the
+// transversality rows, which the sensitivities reuse.
+void DeriveBoundary(Ocp& ocp, std::vector<ex>& nu0, std::vector<ex>& nuN, std::vector<ex>& transversality) {
+  const int n = ocp.n(), r = ocp.r();
   // Boundary rows with the multipliers eliminated (method.md section 2):
   //   x_i - L_i(rho), x_f - L_f(rho),
   //   L_i'^T (A(x_i)^T lambda_i - grad q_i) - L_f'^T (A(x_f)^T lambda_f + grad q_f).
@@ -231,7 +246,8 @@ void DeriveConditions(Ocp& ocp) {
   }
   at0[ocp.z] = ocp.free_final ? 0.0 : ocp.z_initial;
   atN[ocp.z] = ocp.free_final ? GiNaC::ex(1.0) : ocp.ZFinal();
-  std::vector<ex> nu0(n, 0), nuN(n, 0);  // the eliminated multipliers: nu_i and -nu_f
+  nu0.assign(n, 0);  // the eliminated multipliers: nu_i and -nu_f
+  nuN.assign(n, 0);
   for (int k = 0; k < n; ++k) {
     for (int i = 0; i < n; ++i) {
       if (ocp.A(i, k).is_zero()) continue;
@@ -246,7 +262,7 @@ void DeriveConditions(Ocp& ocp) {
     ocp.bc[i] = ocp.x0[i] - ocp.L_initial[i];
     ocp.bc[n + i] = ocp.xN[i] - ocp.L_final[i];
   }
-  std::vector<ex> transversality(r, 0);
+  transversality.assign(r, 0);
   for (int j = 0; j < r; ++j) {
     for (int k = 0; k < n; ++k) {
       ex dLi = ocp.L_initial[k].diff(ocp.rho[j]);
@@ -270,6 +286,10 @@ void DeriveConditions(Ocp& ocp) {
   ocp.bc_yN = Jacobian(ocp.bc, Concat(ocp.xN, ocp.lN));
   ocp.bc_rho = Jacobian(ocp.bc, ocp.rho);
 
+}
+
+void DeriveSensitivity(Ocp& ocp, const std::vector<ex>& nu0, const std::vector<ex>& nuN, const std::vector<ex>& transversality) {
+  const int n = ocp.n(), r = ocp.r();
   // Parameter sensitivity (issue 5): dJ/dc = integral d/dc (f_p + lambda^T (A x' + b)) dz
   //   + d(q_i + q_f)/dc - nu_i . dL_i/dc - nu_f . dL_f/dc - switch * nu_rho * d(value)/dc.
   ex augmented = ocp.lagrange;
@@ -292,7 +312,16 @@ void DeriveConditions(Ocp& ocp) {
       if (ocp.param_switch[p] >= 0)
         dq -= ocp.c[ocp.param_switch[p]] * transversality[p] * ocp.param_switch_value[p].diff(ocp.c[j]);
     ocp.dq_dc[j] = dq;
-  }
+  }}
+
+}  // namespace
+
+void DeriveConditions(Ocp& ocp) {
+  DeriveHamiltonian(ocp);
+  DeriveStructure(ocp);
+  std::vector<ex> nu0, nuN, transversality;
+  DeriveBoundary(ocp, nu0, nuN, transversality);
+  DeriveSensitivity(ocp, nu0, nuN, transversality);
 }
 
 }  // namespace costate::symbolic

@@ -358,6 +358,63 @@ CentrelineData ReadCentrelineCsv(const std::string& path) {
   return data;
 }
 
+namespace {
+
+// Step 1: the chord-length parameter of the closed polygon into *t_out, and its length. Refuses
+// coinciding points and a point far off the others (a typo in a coordinate makes two chords
+// hundreds of times the spacing) with their lines, instead of fitting a road thousands of
+// kilometres long.
+double ChordLengths(const std::vector<double>& px, const std::vector<double>& py, const std::string& who,
+                    std::vector<double>* t_out) {
+  const int n = static_cast<int>(px.size());
+  std::vector<double>& t = *t_out;
+  t.assign(n, 0.0);
+  std::vector<double> chords(n);
+  double polygon = 0.0;
+  for (int i = 0; i < n; ++i) {
+    const int j = (i + 1) % n;
+    chords[i] = std::hypot(px[j] - px[i], py[j] - py[i]);
+    if (!(chords[i] > 0.0))
+      throw InputError(who + ": points " + std::to_string(i) + " and " + std::to_string(j) + " coincide");
+    if (i + 1 < n) t[i + 1] = t[i] + chords[i];
+    polygon += chords[i];
+  }
+  {
+    std::vector<double> sorted = chords;
+    std::nth_element(sorted.begin(), sorted.begin() + n / 2, sorted.end());
+    const double median = sorted[n / 2];
+    for (int i = 0; i < n; ++i)
+      if (chords[i] > kMaxChordRatio * median) {
+        const int j = (i + 1) % n;
+        throw InputError(who + ": points " + std::to_string(i + 1) + " and " + std::to_string(j + 1) + " (counting from 1) are " +
+                         Num(chords[i]) + " m apart, " +
+                         Num(chords[i] / median) + " times the median spacing " + Num(median) + " m (a point far off the others?)");
+      }
+  }
+  return polygon;
+}
+
+// The finite difference a fit replaces: the circumcircle of three consecutive raw points, its range
+// and its RMS deviation from the fitted curvature at the points' feet.
+void RawCurvature(const std::vector<double>& px, const std::vector<double>& py, const LineFit& fit, const Projection& proj,
+                  RoadFitReport* report) {
+  const int n = static_cast<int>(px.size());
+  double dev2 = 0.0;
+  for (int i = 0; i < n; ++i) {
+    const int a = (i + n - 1) % n, c = (i + 1) % n;
+    const double ux = px[i] - px[a], uy = py[i] - py[a], vx = px[c] - px[i], vy = py[c] - py[i];
+    const double cross = ux * vy - uy * vx;
+    const double raw = 2 * cross / (std::hypot(ux, uy) * std::hypot(vx, vy) * std::hypot(px[c] - px[a], py[c] - py[a]));
+    if (i == 0) report->raw_curvature_min = report->raw_curvature_max = raw;
+    report->raw_curvature_min = std::min(report->raw_curvature_min, raw);
+    report->raw_curvature_max = std::max(report->raw_curvature_max, raw);
+    dev2 += std::pow(raw - Curvature(At(fit, proj.t[i])), 2);
+  }
+  report->raw_curvature_rms_deviation = std::sqrt(dev2 / n);
+}
+
+}  // namespace
+
 Road FitCentreline(const CentrelineData& data, const CentrelineFitOptions& options) {
   const std::string invalid = options.Validate();
   if (!invalid.empty()) throw InputError("centre-line fit: " + invalid);
@@ -372,30 +429,8 @@ Road FitCentreline(const CentrelineData& data, const CentrelineFitOptions& optio
     wr[i] = data.points[i].width_right;
   }
   // Step 1: chord length.
-  std::vector<double> t(n, 0.0), chords(n);
-  double polygon = 0.0;
-  for (int i = 0; i < n; ++i) {
-    const int j = (i + 1) % n;
-    chords[i] = std::hypot(px[j] - px[i], py[j] - py[i]);
-    if (!(chords[i] > 0.0))
-      throw InputError(who + ": points " + std::to_string(i) + " and " + std::to_string(j) + " coincide");
-    if (i + 1 < n) t[i + 1] = t[i] + chords[i];
-    polygon += chords[i];
-  }
-  // A point far off the others (a typo in a coordinate) makes two chords hundreds of times the
-  // spacing: refused with its line instead of fitted into a road thousands of kilometres long.
-  {
-    std::vector<double> sorted = chords;
-    std::nth_element(sorted.begin(), sorted.begin() + n / 2, sorted.end());
-    const double median = sorted[n / 2];
-    for (int i = 0; i < n; ++i)
-      if (chords[i] > kMaxChordRatio * median) {
-        const int j = (i + 1) % n;
-        throw InputError(who + ": points " + std::to_string(i + 1) + " and " + std::to_string(j + 1) + " (counting from 1) are " +
-                         Num(chords[i]) + " m apart, " +
-                         Num(chords[i] / median) + " times the median spacing " + Num(median) + " m (a point far off the others?)");
-      }
-  }
+  std::vector<double> t;
+  const double polygon = ChordLengths(px, py, who, &t);
   double period = polygon;
   const double spacing = polygon / n;
   // Steps 2 and 3, then step 4: re-parameterise by the fitted line's arclength and choose again.
@@ -517,19 +552,7 @@ Road FitCentreline(const CentrelineData& data, const CentrelineFitOptions& optio
     report.dkappa_ds_max = std::max(report.dkappa_ds_max, std::abs(p.dkappa_ds));
   }
   report.dkappa_ds_rms = std::sqrt(dk2 / samples.size());
-  // The finite difference a fit replaces: the circumcircle of three consecutive raw points.
-  double dev2 = 0.0;
-  for (int i = 0; i < n; ++i) {
-    const int a = (i + n - 1) % n, c = (i + 1) % n;
-    const double ux = px[i] - px[a], uy = py[i] - py[a], vx = px[c] - px[i], vy = py[c] - py[i];
-    const double cross = ux * vy - uy * vx;
-    const double raw = 2 * cross / (std::hypot(ux, uy) * std::hypot(vx, vy) * std::hypot(px[c] - px[a], py[c] - py[a]));
-    if (i == 0) report.raw_curvature_min = report.raw_curvature_max = raw;
-    report.raw_curvature_min = std::min(report.raw_curvature_min, raw);
-    report.raw_curvature_max = std::max(report.raw_curvature_max, raw);
-    dev2 += std::pow(raw - Curvature(At(fit, proj.t[i])), 2);
-  }
-  report.raw_curvature_rms_deviation = std::sqrt(dev2 / n);
+  RawCurvature(px, py, fit, proj, &report);
 
   RoadInfo info;
   info.name = data.name.empty() ? "centre line" : data.name;
