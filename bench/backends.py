@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Backends side by side (issue 4, done-when 4): the same model on two meshes solved by every
+"""Backends side by side: the same model on two meshes solved by every
 available backend (newton, kinsol, ceres) in one run; wall time, iterations and evaluations of each,
 and the ratio of each to newton (the default solver).
 

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""The laps and their peers side by side (issue 13): for each lap model on the embedded circuit and,
+"""The laps and their peers side by side: for each lap model on the embedded circuit and,
 when ../shared/tracks/tumftm/Catalunya.csv is there, on Catalunya (--set L=, nothing else per track),
 the same model file, mesh and start (the model's guess: the quasi-steady speed for the point mass and
 the car, the naive start for the motorcycle) solved by

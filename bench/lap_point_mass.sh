@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The point-mass lap of the embedded circuit costate_ring at 3000 intervals (issue 5), open and
+# The point-mass lap of the embedded circuit costate_ring at 3000 intervals, open and
 # periodic (examples/laps/point_mass_ring.yaml, point_mass_ring_cyclic.yaml), each from the quasi-steady
 # start through the model's continuation. Prints per lap: lap time, mesh points, unknowns
 # (equations), Newton iterations per continuation phase and in total, final scaled residual, the

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The laps of issue 5 for the motorcycle and the single-track car (examples/motorcycle/ring.yaml,
+# The laps for the motorcycle and the single-track car (examples/motorcycle/ring.yaml,
 # examples/car/ring.yaml and their periodic twins ring_cyclic.yaml): on the embedded circuit
 # costate_ring and, when ../shared/tracks/tumftm/Catalunya.csv is there, on Catalunya with the same
 # model files (--set L=<the track's length>; nothing tuned per track). Per vehicle and track:

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Per-iteration cost of the default solver against the mesh size (issue 3, point 4): runs the
+# Per-iteration cost of the default solver against the mesh size: runs the
 # largest converging example at 1000, 3000 and 10000 intervals and prints the Newton time split
 # into evaluation (residuals + Jacobians), factorisation and linear solves, per iteration, and the
 # growth exponent between sizes (linear growth gives 1). Times come from summary.json.

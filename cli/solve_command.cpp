@@ -11,7 +11,7 @@
 
 #include "arguments.hpp"
 #include "commands.hpp"
-#include "costate/adapters/registry.hpp"
+#include "costate/registry/registry.hpp"
 #include "costate/errors.hpp"
 #include "costate/run/output.hpp"
 #include "costate/run/run.hpp"

@@ -115,7 +115,7 @@ BuildResult BuildPlugin(const std::string& model_path, const BuildOptions& optio
                      " (choose another with COSTATE_CACHE_DIR)");
 
   // A fresh source directory and a unique library name per build: dlopen of a path that is already
-  // open would return the old library (architecture.md, pitfalls).
+  // open would return the old library (docs/architecture.md "Toolchain facts").
   std::random_device rd;
   const std::string unique = std::to_string(::getpid()) + "-" + std::to_string(rd() % 1000000);
   const fs::path src = dir / ("src-" + unique);

@@ -290,7 +290,7 @@ void DeriveBoundary(Ocp& ocp, std::vector<ex>& nu0, std::vector<ex>& nuN, std::v
 
 void DeriveSensitivity(Ocp& ocp, const std::vector<ex>& nu0, const std::vector<ex>& nuN, const std::vector<ex>& transversality) {
   const int n = ocp.n(), r = ocp.r();
-  // Parameter sensitivity (issue 5): dJ/dc = integral d/dc (f_p + lambda^T (A x' + b)) dz
+  // Parameter sensitivity: dJ/dc = integral d/dc (f_p + lambda^T (A x' + b)) dz
   //   + d(q_i + q_f)/dc - nu_i . dL_i/dc - nu_f . dL_f/dc - switch * nu_rho * d(value)/dc.
   ex augmented = ocp.lagrange;
   for (int i = 0; i < n; ++i) {

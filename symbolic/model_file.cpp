@@ -222,7 +222,7 @@ class Expander {
     return e.map(replace);
   }
 
-  // der(e) = sum_i de/dx_i der(x_i) + de/dz + sum_k de/dd_k d_k'(z)  (chain rule, issue 6).
+  // der(e) = sum_i de/dx_i der(x_i) + de/dz + sum_k de/dd_k d_k'(z)  (the chain rule).
   ex TotalDerivative(const ex& arg) {
     for (int j = 0; j < ocp_.m(); ++j)
       if (arg.has(ocp_.u[j]))
@@ -293,7 +293,7 @@ using ConstantAdder = std::function<GiNaC::realsymbol(const YAML::Node&, const s
 using ExpressionParser = std::function<ex(const YAML::Node&, const std::string&)>;
 
 // Lagrange's equations d/dt(dT/dqdot) - dT/dq + dV/dq = Q + constraint forces, in the implicit form
-// A(x) x' + b = 0 (issue 6): the mass matrix is never inverted. Each holonomic constraint Phi(q) = 0
+// A(x) x' + b = 0: the mass matrix is never inverted. Each holonomic constraint Phi(q) = 0
 // is kept by the penalty formulation of method.md section 1,
 //   Phi_q^T alpha (Phi'' + 2 xi w Phi' + w^2 Phi),
 // and every time derivative is the chain rule with q' = qdot substituted (kinematics q' = qdot).
@@ -543,7 +543,7 @@ Independent ReadIndependent(Reader& reader, const Ocp& ocp, const YAML::Node& la
 // A penalty-stabilised constraint moves by a damped motion of its own, Phi'' + 2 xi w Phi' + w^2 Phi =
 // O(1/alpha), that no control steers: its value and its rate are fixed by one end. Boundary
 // conditions that fix either of them at both ends over-determine the problem and make the Newton
-// matrix singular (issue 17: the chain whose final conditions set every velocity). Refused here
+// matrix singular (a chain whose final conditions set every velocity). Refused here
 // with the rows at fault and the fix.
 void CheckConstraintModes(const Reader& reader, const Ocp& ocp, const Independent& ind, const YAML::Node& lag,
                           const YAML::Node& bnode) {

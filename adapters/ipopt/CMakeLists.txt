@@ -8,7 +8,7 @@ endif()
 if(NOT IPOPT_FOUND)
   set(IPOPT_FOUND OFF)
 endif()
-# Ipopt's headers need HAVE_CSTDDEF (pkg-config passes it too; architecture.md "pitfalls").
+# Ipopt's headers need HAVE_CSTDDEF (pkg-config passes it too; docs/architecture.md "Toolchain facts").
 costate_optional_backend(ipopt FOUND ${IPOPT_FOUND}
   DESCRIPTION "Ipopt direct transcription" REQUIRES "Ipopt (coinor-libipopt-dev, pkg-config ipopt)"
   SOURCES src/direct_transcription.cpp src/ipopt_common.cpp src/ipopt_backend.cpp

@@ -13,7 +13,7 @@
 #include <sstream>
 #include <thread>
 
-#include "costate/adapters/registry.hpp"
+#include "costate/registry/registry.hpp"
 #include "costate/errors.hpp"
 #include "costate/ipopt/direct_transcription.hpp"
 #include "costate/run/tee_stream.hpp"

@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "costate/adapters/backend.hpp"
-#include "costate/adapters/registry.hpp"
+#include "costate/registry/backend.hpp"
+#include "costate/registry/registry.hpp"
 #include "costate/discretisation.hpp"
 #include "costate/continuation/continuation.hpp"
 #include "costate/symbolic/generator.hpp"

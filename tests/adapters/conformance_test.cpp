@@ -1,5 +1,4 @@
-// The cross-backend conformance suite (issue 4, done-when 1; architecture.md: "a conformance test
-// run against every implementation of an abstraction"): every available backend solves every
+// The cross-backend conformance suite, one test run against every backend: every available backend solves every
 // example from the model's own guess (through the model's continuation when it has one); newton and
 // kinsol agree on every nodal value to 1e-8 and ceres to 1e-6 (relative, scaled by max(1, |z|)),
 // and all match the known optimum of the example's header comment within the discretisation error

@@ -1,4 +1,4 @@
-// Failure mapping (issue 4, done-when 3): a solve that cannot converge gives our status with the
+// Failure mapping: a solve that cannot converge gives our status with the
 // backend's own code and name; a non-finite residual inside a KINSOL or Ceres callback is a
 // recoverable error, not a crash; unrecoverable failures and exceptions of the system become
 // statuses too.

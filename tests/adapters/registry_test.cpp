@@ -1,12 +1,12 @@
-// The registry and the option tables (issue 4: backends by name, options by name, an unknown name
+// The registry and the option tables (backends by name, options by name, an unknown name
 // is an error with the nearest valid ones).
 #include <catch2/catch.hpp>
 
 #include <algorithm>
 
 #include "adapter_test_support.hpp"
-#include "costate/adapters/ceres_backend.hpp"
-#include "costate/adapters/kinsol_backend.hpp"
+#include "costate/ceres/ceres_backend.hpp"
+#include "costate/kinsol/kinsol_backend.hpp"
 #include "costate/newton/newton_backend.hpp"
 
 using costate::test::Backend;

@@ -6,8 +6,8 @@
 #include <cmath>
 #include <string>
 
-#include "costate/adapters/ceres_backend.hpp"
-#include "costate/adapters/kinsol_backend.hpp"
+#include "costate/ceres/ceres_backend.hpp"
+#include "costate/kinsol/kinsol_backend.hpp"
 
 namespace {
 

@@ -1,4 +1,4 @@
-// `costate solve` failure paths and outputs (issue 3): exit codes 0/1/2, the last iterate written
+// `costate solve` failure paths and outputs: exit codes 0/1/2, the last iterate written
 // on failure, NaN reported with equation and mesh point, clear errors for bad input, no overwrite.
 #include <catch2/catch.hpp>
 

@@ -1,4 +1,4 @@
-// The analytic suite of the numeric core (issue 3): each example converges and matches its known
+// The analytic suite of the numeric core: each example converges and matches its known
 // optimum; the observed order of the midpoint scheme is 2; Newton ends quadratically.
 #include <catch2/catch.hpp>
 

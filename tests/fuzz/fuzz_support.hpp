@@ -29,7 +29,7 @@ inline std::string WriteInput(const uint8_t* data, size_t size, const std::strin
 }
 
 // Aborts (a finding) when the message of a reader's error does not contain the name of the file
-// it read: every error about user input says where it is (issue 16).
+// it read: every error about user input says where it is.
 inline void RequireNamesFile(const std::exception& error, const std::string& file) {
   if (std::string(error.what()).find(file) == std::string::npos) {
     std::fprintf(stderr, "error message without the file name '%s': %s\n", file.c_str(), error.what());

@@ -1,4 +1,4 @@
-// [adapter] IDAS shooting verification (adapters/idas, method.md section 7, issue 4 point 2):
+// [adapter] IDAS shooting verification (adapters/idas, method.md section 7):
 // the defect of converged midpoint solutions of the smooth examples is small and falls like h^2;
 // a perturbed node is found; integration failures are reported with their window.
 #include <catch2/catch.hpp>

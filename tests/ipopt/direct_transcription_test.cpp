@@ -1,4 +1,4 @@
-// The Ipopt direct transcription (adapters/ipopt, method.md section 7; issue 4, points 1 and 3):
+// The Ipopt direct transcription (adapters/ipopt, method.md section 7):
 // direct and indirect objectives agree to the discretisation error, which falls like h^2; the
 // multipliers match the costates to the same order; exact derivatives against finite differences;
 // Ipopt's failures mapped to our statuses.
@@ -17,8 +17,8 @@
 #include "costate/newton/newton_solver.hpp"
 #include "costate/symbolic/generator.hpp"
 
-#include "costate/adapters/ipopt_backend.hpp"
-#include "costate/adapters/registry.hpp"
+#include "costate/ipopt/ipopt_backend.hpp"
+#include "costate/registry/registry.hpp"
 
 namespace {
 

@@ -1,4 +1,4 @@
-# Multibody modelling in the model file: der() of expressions and the lagrangian: section (issue 6).
+# Multibody modelling in the model file: der() of expressions and the lagrangian: section.
 add_executable(multibody_test lagrangian_test.cpp)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 target_link_libraries(multibody_test PRIVATE costate::run Eigen3::Eigen Catch2::Catch2WithMain)

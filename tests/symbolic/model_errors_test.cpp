@@ -383,7 +383,7 @@ const std::string kAngle = "  independent: {coordinates: [th], positions: {x: L*
 
 TEST_CASE("error: boundary conditions that fix a constraint mode at both ends", "[symbolic]") {
   // Every velocity fixed at both ends fixes the rate 2 (x vx + y vy) of the constraint twice: the
-  // Newton matrix of such a problem is singular (the chain of issue 17).
+  // Newton matrix of such a problem is singular (a chain whose final conditions set every velocity).
   CHECK_MODEL_ERROR(Pendulum("") + "boundary: {initial: {x: 0, y: 1, vx: 0, vy: 0}, final: {vx: 0, vy: 0}}\n",
                     "12:56: error: the boundary conditions fix the rate of holonomic constraint 1 ('x^2 + y^2 - L^2') at "
                     "both ends: the penalty formulation keeps a constraint by a motion of its own that no control steers, "

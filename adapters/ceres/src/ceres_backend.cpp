@@ -1,6 +1,6 @@
 // Ceres Solver (2.1) behind SolverBackend: F(Z) = 0 as min 1/2 ||S F(Z)||^2 with interval residual
 // blocks (method.md sections 3, 4) and analytic Jacobians from the system's sparse Jacobian.
-// Ceres headers stay in this file (glog's CHECK collides with Catch2's, architecture.md).
+// Ceres headers stay in this file (glog's CHECK collides with Catch2's, docs/architecture.md "Toolchain facts").
 #include <ceres/ceres.h>
 
 #include <algorithm>
@@ -11,7 +11,7 @@
 #include <ostream>
 #include <sstream>
 
-#include "costate/adapters/ceres_backend.hpp"
+#include "costate/ceres/ceres_backend.hpp"
 #include "costate/discretisation.hpp"
 
 namespace costate {
@@ -431,7 +431,7 @@ SolveResult CeresBackend::DoSolve(NonlinearSystem& system, std::vector<double>* 
   switch (summary.termination_type) {
     case ceres::CONVERGENCE:
     case ceres::USER_SUCCESS:
-      // A minimum of ||S F|| need not be a root (issue 4): demand a negligible final cost.
+      // A minimum of ||S F|| need not be a root: demand a negligible final cost.
       if (!(monitor.root_test_passed() || summary.final_cost <= options_.max_final_cost_ratio * summary.initial_cost ||
             result.final_scaled_residual <= options_.accept_residual)) {
         status = SolveStatus::kLocalMinimum;

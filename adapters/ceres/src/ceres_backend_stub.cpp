@@ -2,7 +2,7 @@
 // reports why it is unavailable, and Solve returns SolveStatus::kUnavailable.
 #include <limits>
 
-#include "costate/adapters/ceres_backend.hpp"
+#include "costate/ceres/ceres_backend.hpp"
 
 #ifndef COSTATE_CERES_UNAVAILABLE_REASON
 #define COSTATE_CERES_UNAVAILABLE_REASON "costate was built without Ceres"

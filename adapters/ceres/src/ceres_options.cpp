@@ -2,7 +2,7 @@
 // (ceres_backend.cpp or ceres_backend_stub.cpp supplies Solve). No Ceres header here.
 #include <cmath>
 
-#include "costate/adapters/ceres_backend.hpp"
+#include "costate/ceres/ceres_backend.hpp"
 
 namespace costate {
 

@@ -1,5 +1,5 @@
 // IpoptBackend (ipopt_backend.hpp): the registry's view of SolveDirect.
-#include "costate/adapters/ipopt_backend.hpp"
+#include "costate/ipopt/ipopt_backend.hpp"
 
 #include <chrono>
 #include <cmath>
@@ -7,7 +7,7 @@
 #include <ostream>
 #include <sstream>
 
-#include "costate/adapters/option_table.hpp"
+#include "costate/registry/option_table.hpp"
 
 namespace costate {
 

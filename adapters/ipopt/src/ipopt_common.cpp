@@ -3,7 +3,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "costate/adapters/option_table.hpp"
+#include "costate/registry/option_table.hpp"
 #include "costate/ipopt/direct_transcription.hpp"
 
 namespace costate {

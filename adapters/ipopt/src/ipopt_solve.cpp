@@ -1,6 +1,6 @@
 // SolveDirect with Ipopt 3.11 (MUMPS): the DirectTranscription as an Ipopt::TNLP.
 //
-// Guarded traps (architecture.md): the headers need HAVE_CSTDDEF (CMake defines it); Ipopt reads
+// Guarded traps (docs/architecture.md "Toolchain facts"): the headers need HAVE_CSTDDEF (CMake defines it); Ipopt reads
 // ./ipopt.opt silently -> Initialize("") reads no option file at all; linear solver names
 // ma77/ma86/ma97 make it call exit(1) -> DirectOptions::IsValid admits mumps only, before Ipopt
 // sees a name. No exception crosses a callback: each one catches, records the message and returns

@@ -14,7 +14,7 @@
 #include <ostream>
 #include <sstream>
 
-#include "costate/adapters/kinsol_backend.hpp"
+#include "costate/kinsol/kinsol_backend.hpp"
 
 namespace costate {
 
@@ -182,7 +182,7 @@ SolveStatus CreateKinsol(const KinsolOptions& options, CallbackData* data, std::
     fs[i] = data->fscale[i];
     scaled_start += ((*z)[i] * us[i]) * ((*z)[i] * us[i]);
   }
-  // KINSOL's default maximum step, 1000 ||u_scale u0||_2, is 0 from a zero start (architecture.md).
+  // KINSOL's default maximum step, 1000 ||u_scale u0||_2, is 0 from a zero start (docs/architecture.md "Toolchain facts").
   // Even a "large" multiple of sqrt(n) is too small here: a costate that starts at 0 has the
   // weight of its threshold (1e-6), so a first correction of O(1) is 1e6 in the scaled norm. The
   // line search is the globalisation, so the default is no practical limit.

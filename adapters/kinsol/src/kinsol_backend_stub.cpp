@@ -1,6 +1,6 @@
 // The KINSOL backend when SUNDIALS is not built in (COSTATE_WITH_KINSOL=OFF or not found): it is
 // listed, reports why it is unavailable, and Solve returns SolveStatus::kUnavailable.
-#include "costate/adapters/kinsol_backend.hpp"
+#include "costate/kinsol/kinsol_backend.hpp"
 
 #include <limits>
 

@@ -2,7 +2,7 @@
 // is built in or not (kinsol_backend.cpp or kinsol_backend_stub.cpp supplies Solve).
 #include <cmath>
 
-#include "costate/adapters/kinsol_backend.hpp"
+#include "costate/kinsol/kinsol_backend.hpp"
 
 namespace costate {
 

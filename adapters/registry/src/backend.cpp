@@ -1,4 +1,4 @@
-#include "costate/adapters/backend.hpp"
+#include "costate/registry/backend.hpp"
 
 #include <algorithm>
 #include <cctype>

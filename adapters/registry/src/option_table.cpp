@@ -1,4 +1,4 @@
-#include "costate/adapters/option_table.hpp"
+#include "costate/registry/option_table.hpp"
 
 #include <algorithm>
 #include <cctype>

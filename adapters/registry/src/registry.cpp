@@ -1,10 +1,10 @@
-#include "costate/adapters/registry.hpp"
+#include "costate/registry/registry.hpp"
 
 #include <mutex>
 
-#include "costate/adapters/ceres_backend.hpp"
-#include "costate/adapters/ipopt_backend.hpp"
-#include "costate/adapters/kinsol_backend.hpp"
+#include "costate/ceres/ceres_backend.hpp"
+#include "costate/ipopt/ipopt_backend.hpp"
+#include "costate/kinsol/kinsol_backend.hpp"
 #include "costate/newton/newton_backend.hpp"
 
 namespace costate {

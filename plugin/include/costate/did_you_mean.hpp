@@ -1,4 +1,4 @@
-// "Did you mean" suggestions for unknown names (CasADi-style, architecture.md).
+// "Did you mean" suggestions for unknown names (as CasADi suggests them).
 //
 //   costate::Suggestion("masss", {"mass", "gravity"})  ->  " (did you mean 'mass'?)"
 #pragma once

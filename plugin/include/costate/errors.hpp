@@ -1,7 +1,6 @@
 // Exception types of the plugin layer.
 //
-// Contract violations and setup failures throw (architecture.md: the library never calls exit or
-// abort); evaluation failures inside a solve are values (EvalStatus, nonlinear_system.hpp).
+// Contract violations and setup failures throw (the library never calls exit or abort); evaluation failures inside a solve are values (EvalStatus, nonlinear_system.hpp).
 //
 //   try { auto plugin = costate::Plugin::Load("dadebo.so"); }
 //   catch (const costate::PluginError& e) { std::cerr << e.what(); }  // names the file

@@ -9,7 +9,7 @@
 //   costate::Plugin plugin = costate::Plugin::Load("build/models/dadebo_3f2a.so", expected_hash);
 //   const costate_model& model = plugin.Model();
 //
-// Beware (architecture.md): dlopen of a path that is already open returns the library loaded
+// Beware (docs/architecture.md "Toolchain facts"): dlopen of a path that is already open returns the library loaded
 // first, even if the file changed since; give each build of a plugin a unique file name.
 #pragma once
 

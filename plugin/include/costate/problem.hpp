@@ -1,5 +1,5 @@
-// Problem: an immutable C++ view of a loaded model plugin (architecture.md: Pinocchio's Model
-// beside a mutable workspace; here the Discretisation carries the mutable state).
+// Problem: an immutable C++ view of a loaded model plugin (Pinocchio's split of
+// an immutable Model and a mutable workspace; here the Discretisation carries the mutable state).
 //
 // Dimensions, names, constants and sparsity patterns are read once from the plugin's table
 // (one source of truth: the plugin). The Problem keeps the plugin loaded; copies share it.

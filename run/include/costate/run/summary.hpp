@@ -8,7 +8,7 @@
 #include <utility>
 #include <vector>
 
-#include "costate/adapters/backend.hpp"
+#include "costate/registry/backend.hpp"
 #include "costate/discretisation.hpp"
 #include "costate/continuation/continuation.hpp"
 

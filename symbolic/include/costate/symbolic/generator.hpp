@@ -51,7 +51,7 @@ std::string ModelHash(const std::string& model_path);
 
 struct GenerateOptions {
   // Largest number of output entries emitted into one generated function before it is split into
-  // parts in separate files (so they compile in parallel, architecture.md "costs measured").
+  // parts in separate files (so they compile in parallel, docs/architecture.md "Toolchain facts").
   int max_outputs_per_part = 400;
 };
 

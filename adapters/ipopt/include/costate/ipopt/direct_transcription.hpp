@@ -62,7 +62,7 @@
 #include <utility>
 #include <vector>
 
-#include "costate/adapters/backend.hpp"
+#include "costate/registry/backend.hpp"
 #include "costate/data_table.hpp"
 #include "costate/discretisation.hpp"
 #include "costate/mesh.hpp"

@@ -10,7 +10,7 @@
 
 #include <memory>
 
-#include "costate/adapters/backend.hpp"
+#include "costate/registry/backend.hpp"
 #include "costate/newton/newton_solver.hpp"
 
 namespace costate {

@@ -22,7 +22,7 @@
 
 #include <string>
 
-#include "costate/adapters/backend.hpp"
+#include "costate/registry/backend.hpp"
 
 namespace costate {
 

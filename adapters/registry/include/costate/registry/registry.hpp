@@ -1,5 +1,4 @@
-// Solver backends by name at run time (architecture.md: adapters/ owns "the registry that picks one
-// by name"). Built in: newton (the default, adapters/newton), kinsol (SUNDIALS), ceres; a backend
+// Solver backends by name at run time. Built in: newton (the default, adapters/newton), kinsol (SUNDIALS), ceres; a backend
 // whose library was not built is still listed, unavailable, with the reason.
 //
 //   for (const costate::BackendInfo& b : costate::ListBackends())
@@ -16,7 +15,7 @@
 #include <string>
 #include <vector>
 
-#include "costate/adapters/backend.hpp"
+#include "costate/registry/backend.hpp"
 
 namespace costate {
 

@@ -1,5 +1,5 @@
-// A name -> setter table over a backend's typed options struct (CasADi's option tables,
-// architecture.md), so `costate solve --solver-option NAME=VALUE` reaches a typed field.
+// A name -> setter table over a backend's typed options struct (the shape of CasADi's option
+// tables), so `costate solve --solver-option NAME=VALUE` reaches a typed field.
 //
 // The struct stays the one source of truth (defaults documented in-class); the table only binds a
 // name, a help line and a parser to a field. Unknown names are errors with a "did you mean".

@@ -18,7 +18,7 @@
 
 #include <string>
 
-#include "costate/adapters/backend.hpp"
+#include "costate/registry/backend.hpp"
 #include "costate/ipopt/direct_transcription.hpp"
 
 namespace costate {

@@ -1,7 +1,7 @@
 // SUNDIALS KINSOL (6.4) as a backend: the discretised system (method.md sections 3, 4) as a KINSOL
 // problem with a sparse CSC Jacobian (SUNSparseMatrix) and the KLU linear solver.
 //
-// Guarded traps of this version (architecture.md): KINSOL defaults to modified Newton (a Jacobian
+// Guarded traps of this version (docs/architecture.md "Toolchain facts"): KINSOL defaults to modified Newton (a Jacobian
 // every 10 iterations) -> KINSetMaxSetupCalls(1), a fresh Jacobian every iteration; its default
 // maximum Newton step 1000 ||u0 * u_scale|| is 0 from a zero start -> always set; the strings of
 // KINGetReturnFlagName are malloc'ed -> freed. Scaling follows the default solver's scaled norm
@@ -20,7 +20,7 @@
 
 #include <string>
 
-#include "costate/adapters/backend.hpp"
+#include "costate/registry/backend.hpp"
 
 namespace costate {
 

@@ -1,4 +1,4 @@
-// The interface every solver backend implements (Drake's SolverInterface shape, architecture.md):
+// The interface every solver backend implements (the shape of Drake's SolverInterface):
 // a name, whether it is built in (and why not), typed options reachable by name, and
 // Solve(NonlinearSystem, z) -> SolveResult, a common status beside the backend's own code.
 //
@@ -20,7 +20,7 @@
 #include <utility>
 #include <vector>
 
-#include "costate/adapters/option_table.hpp"
+#include "costate/registry/option_table.hpp"
 #include "costate/nonlinear_system.hpp"
 
 namespace costate {
