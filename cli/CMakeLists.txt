@@ -2,9 +2,5 @@
 add_executable(costate main.cpp solve_command.cpp other_commands.cpp track_command.cpp verify_command.cpp direct_command.cpp)
 target_compile_definitions(costate PRIVATE COSTATE_VERSION="${PROJECT_VERSION}")
 target_link_libraries(costate PRIVATE costate::roads)  # costate track (track_command.cpp)
-target_link_libraries(costate PRIVATE costate::run)
-if(TARGET costate::idas)  # verify --shooting (adapters/idas, optional)
-  target_link_libraries(costate PRIVATE costate::idas)
-  target_compile_definitions(costate PRIVATE COSTATE_WITH_IDAS=1)
-endif()
+target_link_libraries(costate PRIVATE costate::run costate::idas)  # verify --shooting: IDAS, or a stub saying why not
 install(TARGETS costate RUNTIME DESTINATION bin)

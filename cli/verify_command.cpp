@@ -24,9 +24,7 @@
 #include "costate/errors.hpp"
 #include "costate/run/json_writer.hpp"
 #include "costate/run/output.hpp"
-#ifdef COSTATE_WITH_IDAS
 #include "costate/idas/shooting_verification.hpp"
-#endif
 
 namespace costate::cli {
 
@@ -107,11 +105,10 @@ int Verify(const std::vector<std::string>& raw_args) {
     std::cerr << "costate verify: " << e.what() << "\n";
     return kExitBadInput;
   }
-#ifndef COSTATE_WITH_IDAS
-  std::cerr << "costate verify --shooting: this costate was built without the IDAS shooting verification "
-               "(SUNDIALS 6.4 with KLU not found, or COSTATE_WITH_IDAS=OFF)\n";
-  return kExitBadInput;
-#else
+  if (std::string why; !ShootingAvailable(&why)) {
+    std::cerr << "costate verify --shooting: this costate was built without the IDAS shooting verification (" << why << ")\n";
+    return kExitBadInput;
+  }
   const fs::path outdir(args.shooting);
   const std::unique_ptr<SolvedOutput> solved = LoadOrReport(args.shooting, args.load);
   if (!solved) return kExitBadInput;
@@ -199,7 +196,6 @@ int Verify(const std::vector<std::string>& raw_args) {
   if (!args.quiet) std::cout << "written " << json_path.string() << "\n";
   if (!report.Passed()) std::cerr << "costate verify: " << report.message << "\n";
   return report.Passed() ? kExitConverged : kExitNotConverged;
-#endif
 }
 
 }  // namespace costate::cli

@@ -1,7 +1,8 @@
 # [adapter] tests of adapters/idas: shooting verification of collocated solutions (method.md
-# section 7) and the `costate verify --shooting` command. Only with the costate::idas target.
-if(NOT TARGET costate::idas)
-  message(STATUS "costate: tests/idas skipped (no costate::idas)")
+# section 7) and the `costate verify --shooting` command. Only when costate::idas is built for real.
+get_property(costate_idas_real GLOBAL PROPERTY COSTATE_IDAS_REAL)
+if(NOT costate_idas_real)
+  message(STATUS "costate: tests/idas skipped (the IDAS shooting verification is a stub)")
   return()
 endif()
 add_executable(idas_test shooting_verification_test.cpp)

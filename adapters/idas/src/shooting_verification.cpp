@@ -17,18 +17,13 @@
 
 #include "costate/did_you_mean.hpp"
 #include "costate/errors.hpp"
+#include "costate/plugin_output.hpp"
 #include "point_model.hpp"
 
 namespace costate {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-std::string Num(double v, int digits = 6) {
-  char buffer[40];
-  std::snprintf(buffer, sizeof buffer, "%.*g", digits, v);
-  return buffer;
-}
 
 std::string FlagName(int flag) {
   char* name = IDAGetReturnFlagName(flag);
@@ -42,16 +37,6 @@ std::string YName(const Problem& p, int j) {
 }
 
 }  // namespace
-
-void ShootingOptions::Validate() const {
-  if (window < 1) throw InputError("shooting window must be at least 1 interval (got " + std::to_string(window) + ")");
-  if (!(rtol > 0.0) || !std::isfinite(rtol)) throw InputError("shooting rtol must be positive (got " + Num(rtol) + ")");
-  if (!(atol > 0.0) || !std::isfinite(atol)) throw InputError("shooting atol must be positive (got " + Num(atol) + ")");
-  if (!(threshold > 0.0)) throw InputError("shooting threshold must be positive (got " + Num(threshold) + ")");
-  if (max_steps < 1) throw InputError("shooting max_steps must be at least 1");
-  if (control_max_iterations < 1 || !(control_tolerance > 0.0))
-    throw InputError("shooting control_max_iterations >= 1 and control_tolerance > 0 are required");
-}
 
 // ---------------------------------------------------------------------------------------------
 // The IDAS side: one context, vectors, sparse matrix, KLU and integrator memory for all windows.
@@ -158,38 +143,6 @@ struct ShootingVerification::Integrator {
 
 // ---------------------------------------------------------------------------------------------
 
-ShootingVerification::ShootingVerification(Problem problem, std::vector<double> constants, DataTables data,
-                                           ShootingOptions options)
-    : problem_(std::move(problem)), constants_(std::move(constants)), data_(std::move(data)), options_(options) {
-  options_.Validate();
-  if (constants_.empty()) constants_ = problem_.DefaultConstants();
-  if (static_cast<int>(constants_.size()) != problem_.NumConstants())
-    throw InputError("model '" + problem_.Name() + "' has " + std::to_string(problem_.NumConstants()) + " constants, " +
-                     std::to_string(constants_.size()) + " values were given");
-  for (size_t i = 0; i < constants_.size(); ++i)
-    if (!std::isfinite(constants_[i]))
-      throw InputError("constant '" + problem_.Constants()[i].name + "' must be finite");
-  for (const auto& entry : data_)
-    if (problem_.FindData(entry.first) < 0)
-      throw InputError("a table is given for unknown data function '" + entry.first + "' of model '" + problem_.Name() +
-                       "'" + Suggestion(entry.first, problem_.DataNames()));
-  for (const std::string& name : problem_.DataNames()) {
-    const auto it = data_.find(name);
-    if (it == data_.end()) throw InputError("no table for data function '" + name + "' of model '" + problem_.Name() + "'");
-    if (!it->second.Covers(problem_.MeshBegin()) || !it->second.Covers(problem_.MeshEnd(constants_)))
-      throw InputError("the table for data function '" + name + "' (" + it->second.Origin() + ") covers [" +
-                       Num(it->second.Begin()) + ", " + Num(it->second.End()) + "] but the domain is [" +
-                       Num(problem_.MeshBegin()) + ", " + Num(problem_.MeshEnd(constants_)) + "]");
-  }
-}
-
-ShootingVerification::~ShootingVerification() = default;
-
-void ShootingVerification::SetOptions(const ShootingOptions& options) {
-  options.Validate();
-  options_ = options;
-}
-
 namespace {
 
 // The solution's midpoint control at z by name: linear between midpoints, constant beyond.
@@ -234,8 +187,8 @@ void ShootingVerification::CheckSolution(const Solution& solution) const {
   const double begin = problem_.MeshBegin(), end = problem_.MeshEnd(constants_);
   const double tol = 1e-9 * std::max({1.0, std::fabs(begin), std::fabs(end)});
   if (std::fabs(solution.nodes.front() - begin) > tol || std::fabs(solution.nodes.back() - end) > tol)
-    throw InputError("the solution spans [" + Num(solution.nodes.front()) + ", " + Num(solution.nodes.back()) +
-                     "] but model '" + problem_.Name() + "' is posed on [" + Num(begin) + ", " + Num(end) + "]" +
+    throw InputError("the solution spans [" + ShortNumber(solution.nodes.front()) + ", " + ShortNumber(solution.nodes.back()) +
+                     "] but model '" + problem_.Name() + "' is posed on [" + ShortNumber(begin) + ", " + ShortNumber(end) + "]" +
                      (problem_.FreeFinal() ? " (free final value: the normalised domain)" : ""));
 
   if (options_.frozen_controls) {
@@ -267,7 +220,7 @@ ShootingWindow ShootingVerification::IntegrateWindow(Integrator& in, const Solut
   w.z_end = solution.nodes[w.last_node];
   const std::string label = "window " + std::to_string(w.index) + " (nodes " + std::to_string(w.first_node) + "-" +
                             std::to_string(w.last_node) + ", " + in.model.PointLabel(w.z_begin) + " .. " +
-                            Num(w.z_end) + ")";
+                            ShortNumber(w.z_end) + ")";
   in.last_eval_error.clear();
   in.last_input_error.clear();
   in.last_idas_error.clear();
@@ -414,10 +367,10 @@ ShootingReport ShootingVerification::Run(const Solution& solution) {
   report.rms_defect = count > 0 ? std::sqrt(sum_sq / count) : 0.0;
   if (report.ok) {
     const ShootingWindow& worst = report.windows[report.worst_window];
-    report.message = std::string(report.Passed() ? "passed" : "FAILED") + ": max scaled defect " + Num(report.max_defect, 3) +
-                     (report.Passed() ? " < " : " >= ") + Num(report.threshold, 3) + " (window " +
+    report.message = std::string(report.Passed() ? "passed" : "FAILED") + ": max scaled defect " + ShortNumber(report.max_defect, 3) +
+                     (report.Passed() ? " < " : " >= ") + ShortNumber(report.threshold, 3) + " (window " +
                      std::to_string(worst.index) + ", " + worst.worst_name + " at node " + std::to_string(worst.worst_node) +
-                     "), RMS " + Num(report.rms_defect, 3) + " over " + std::to_string(report.windows.size()) + " windows";
+                     "), RMS " + ShortNumber(report.rms_defect, 3) + " over " + std::to_string(report.windows.size()) + " windows";
   } else {
     report.message = std::to_string(report.failed_windows) + " of " + std::to_string(report.windows.size()) +
                      " windows failed; first: " + report.message;
@@ -472,36 +425,9 @@ double ShootingVerification::BoundaryResidual(const Solution& solution, std::str
 
 // ---------------------------------------------------------------------------------------------
 
-std::vector<int> ShootingReport::WindowsContaining(int node) const {
-  std::vector<int> out;
-  for (const ShootingWindow& w : windows)
-    if (w.first_node <= node && node <= w.last_node) out.push_back(w.index);
-  return out;
-}
-
-std::string ShootingReport::Table() const {
-  std::ostringstream s;
-  char line[256];
-  std::snprintf(line, sizeof line, "%6s  %-11s  %12s  %12s  %10s  %10s  %10s  %-16s  %6s  %s\n", "window", "nodes", "from",
-                "to", "max", "rms", "end", "worst", "steps", "status");
-  s << line;
-  for (const ShootingWindow& w : windows) {
-    const std::string nodes = std::to_string(w.first_node) + "-" + std::to_string(w.last_node);
-    const std::string worst = w.ok && w.worst_node >= 0 ? w.worst_name + " @" + std::to_string(w.worst_node) : "";
-    if (w.ok)
-      std::snprintf(line, sizeof line, "%6d  %-11s  %12.6g  %12.6g  %10.3e  %10.3e  %10.3e  %-16s  %6ld  ok\n", w.index,
-                    nodes.c_str(), w.z_begin, w.z_end, w.max_defect, w.rms_defect, w.end_defect, worst.c_str(), w.steps);
-    else
-      std::snprintf(line, sizeof line, "%6d  %-11s  %12.6g  %12.6g  %10s  %10s  %10s  %-16s  %6ld  %s\n", w.index,
-                    nodes.c_str(), w.z_begin, w.z_end, "-", "-", "-", "", w.steps, w.flag.c_str());
-    s << line;
-  }
-  s << "overall: " << message << "\n";
-  s << "boundary conditions (not part of the verdict): max |bc| = " << Num(boundary_residual, 3)
-    << (boundary_worst.empty() ? "" : " (" + boundary_worst + ")") << "\n";
-  for (const ShootingWindow& w : windows)
-    if (!w.ok) s << "  " << w.message << "\n";
-  return s.str();
+bool ShootingAvailable(std::string* reason) {
+  if (reason) reason->clear();
+  return true;
 }
 
 }  // namespace costate

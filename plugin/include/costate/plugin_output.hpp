@@ -21,10 +21,10 @@ inline int FirstNonFinite(const double* v, int n) {
   return -1;
 }
 
-// A number in a message: six significant digits.
-inline std::string ShortNumber(double v) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.6g", v);
+// A number in a message: six significant digits (or `digits`).
+inline std::string ShortNumber(double v, int digits = 6) {
+  char buffer[40];
+  std::snprintf(buffer, sizeof buffer, "%.*g", digits, v);
   return buffer;
 }
 

@@ -108,6 +108,9 @@ struct ShootingReport {
   std::vector<int> WindowsContaining(int node) const;
 };
 
+// False with *reason when this costate was built without IDAS (the class then throws from Run).
+bool ShootingAvailable(std::string* reason = nullptr);
+
 class ShootingVerification {
  public:
   using DataTables = std::map<std::string, DataTable>;
