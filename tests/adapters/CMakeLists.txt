@@ -2,7 +2,7 @@
 # suite over the example models, failure mapping, options and the registry; the stub backends;
 # the CLI's --solver and --solver-option.
 add_executable(adapters_test conformance_test.cpp failure_test.cpp registry_test.cpp)
-target_link_libraries(adapters_test PRIVATE costate::symbolic costate::plugin costate::adapters costate::continuation Catch2::Catch2WithMain)
+target_link_libraries(adapters_test PRIVATE costate::run Catch2::Catch2WithMain)
 target_compile_definitions(adapters_test PRIVATE COSTATE_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples"
   COSTATE_TEST_CACHE_DIR="${CMAKE_CURRENT_BINARY_DIR}/plugin-cache")
 catch_discover_tests(adapters_test TEST_PREFIX "adapters: " PROPERTIES LABELS adapter)

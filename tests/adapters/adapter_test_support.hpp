@@ -13,18 +13,20 @@
 #include "costate/registry/registry.hpp"
 #include "costate/discretisation.hpp"
 #include "costate/continuation/continuation.hpp"
+#include "costate/run/run.hpp"
 #include "costate/symbolic/generator.hpp"
 
 namespace costate::test {
 
 inline std::string ExamplePath(const std::string& name) { return std::string(COSTATE_EXAMPLES_DIR) + "/" + name + ".yaml"; }
 
-inline Problem LoadExample(const std::string& name) {
+inline Model LoadModel(const std::string& name) {
   symbolic::BuildOptions options;
   options.cache_dir = COSTATE_TEST_CACHE_DIR;
-  auto build = symbolic::BuildPlugin(ExamplePath(name), options);
-  return Problem::Load(build.plugin_path, build.hash);
+  return Model::FromFile(ExamplePath(name), options);
 }
+
+inline Problem LoadExample(const std::string& name) { return LoadModel(name).GetProblem(); }
 
 // The example on its own mesh (the model file's intervals, uniform), or on `intervals`.
 inline std::unique_ptr<Discretisation> MakeExample(const std::string& name, int intervals = 0) {
@@ -33,18 +35,8 @@ inline std::unique_ptr<Discretisation> MakeExample(const std::string& name, int 
   return std::make_unique<Discretisation>(problem, Mesh::Uniform(intervals, problem.MeshBegin(), problem.MeshEnd()));
 }
 
-// The continuation phases of the model file (as `costate solve` builds them).
-inline std::vector<ContinuationPhase> FilePhases(const std::string& name) {
-  std::vector<ContinuationPhase> phases;
-  for (const auto& p : symbolic::ReadSettings(ExamplePath(name)).continuation) {
-    ContinuationPhase phase;
-    phase.name = p.name;
-    for (const auto& b : p.blends)
-      phase.parameters.push_back({b.constant, b.start, b.end, b.geometric ? Blend::kGeometric : Blend::kLinear});
-    phases.push_back(phase);
-  }
-  return phases;
-}
+// The continuation phases of the model file, as `costate solve` builds them (run/run.hpp).
+inline std::vector<ContinuationPhase> FilePhases(const std::string& name) { return ModelContinuation(LoadModel(name)); }
 
 // Solves from *z with the backend, through the model's continuation when it has one. Returns the
 // last solve's result; *continued is false when the continuation did not complete.
