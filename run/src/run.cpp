@@ -193,7 +193,7 @@ struct Run::Impl {
 
   Model model;
   RunOptions options;
-  std::unique_ptr<SolverBackend> backend;
+  std::shared_ptr<SolverBackend> backend;
   std::unique_ptr<Discretisation> disc;
   std::vector<double> z_start;
   std::vector<double> initial_constants;
@@ -230,7 +230,14 @@ struct Run::Impl {
 
 void Run::Impl::Setup() {
   const auto start = Clock::now();
-  backend = MakeConfiguredBackend(options.solver, options.solver_options);
+  if (options.backend) {
+    std::string why;
+    if (!options.backend->Available(&why))
+      throw InputError("solver '" + std::string(options.backend->Name()) + "' is not available: " + why);
+    backend = options.backend;
+  } else {
+    backend = MakeConfiguredBackend(options.solver, options.solver_options);
+  }
   const Problem& problem = model.GetProblem();
   Discretisation::DataTables tables = LoadDataTables(model, options.data, options.interpolation);
   for (auto& [name, table] : options.tables) tables.insert_or_assign(name, table);
@@ -345,7 +352,7 @@ void Run::Impl::FallBacks() {
     const std::string estimate = with_estimate ? "least-squares costates" : "";
     return "guess (" + estimate + (!estimate.empty() && !what.empty() ? ", " : "") + what + ")";
   };
-  const bool newton = options.solver == "newton";
+  const bool newton = std::string(backend->Name()) == "newton";
   if (disc->GetProblem().NumControls() > 0) {
     std::vector<double> z_estimated = disc->InitialGuess();
     const EvalStatus st = disc->EstimateCostates(&z_estimated);

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "costate/errors.hpp"
+#include "costate/newton/newton_backend.hpp"
 #include "costate/run/output.hpp"
 #include "costate/run/run.hpp"
 
@@ -59,6 +60,25 @@ TEST_CASE("a run's folder loads back with its constants, parameters and solution
   CHECK(again.summary.start_used == "file");
   CHECK(again.summary.total_iterations <= 1);
   CHECK(again.summary.objective.total == Approx(result.summary.objective.total).epsilon(1e-12));
+}
+
+TEST_CASE("a backend configured through its typed options runs as the same backend by name", "[run]") {
+  const costate::Model model = Example("pendulum_theta");
+  costate::RunOptions by_name;
+  by_name.solver_options = {{"tolerance", "1e-12"}};
+  const costate::RunResult named = costate::Solve(model, by_name);
+  auto newton = std::make_shared<costate::NewtonBackend>();
+  newton->options().tolerance = 1e-12;
+  costate::RunOptions typed;
+  typed.backend = newton;
+  const costate::RunResult result = costate::Solve(model, typed);
+  REQUIRE(result.summary.Converged());
+  CHECK(result.summary.objective.total == named.summary.objective.total);  // the same solve, bit for bit
+  CHECK(result.summary.total_iterations == named.summary.total_iterations);
+  CHECK(newton->LastSummary().iterations == result.summary.last_solve.iterations);  // the caller keeps it
+  bool listed = false;
+  for (const auto& [name, value] : result.summary.solver_options) listed = listed || (name == "tolerance" && value == "1e-12");
+  CHECK(listed);
 }
 
 TEST_CASE("bad input to a run is an InputError before anything is solved", "[run]") {

@@ -7,7 +7,7 @@
 //   options.intervals = 400;                          // 0: the model file's mesh
 //   options.constants = {{"u_weight", 2.0}};          // like --set
 //   options.solver = "kinsol";                        // any name of costate solvers
-//   options.solver_options = {{"max_iterations", "50"}};
+//   options.solver_options = {{"max_iterations", "50"}};   // or options.backend, typed
 //   options.progress = &std::cout;                    // a line per continuation step and start
 //   costate::RunResult result = costate::Solve(model, options);
 //   if (result.summary.Converged())
@@ -71,6 +71,9 @@ struct RunOptions {
 
   std::string solver = "newton";  // a name of ListBackends() (adapters/registry)
   std::vector<std::pair<std::string, std::string>> solver_options;  // SetOption in order
+  // Or a backend configured through its typed options (e.g. NewtonBackend::options()), used
+  // instead of `solver` and `solver_options`; the caller keeps it (its last report, its options).
+  std::shared_ptr<SolverBackend> backend;
 
   // The continuation phases: nullopt takes the model file's, an empty list solves at once.
   std::optional<std::vector<ContinuationPhase>> continuation;
