@@ -21,8 +21,30 @@ double MaxAbs(const double* v, int n) {
 
 struct ControlSolver::Dense {
   Eigen::MatrixXd G;            // dg/du
+  Eigen::MatrixXd B;            // dg/dy
   Eigen::VectorXd row_scale;    // 1 / max_j |G_ij| (row_scaling), else unused
   Eigen::FullPivLU<Eigen::MatrixXd> lu;
+
+  // LU of G, its rows equilibrated with row_scaling; false when a row is zero or G is singular.
+  bool Factorise(bool row_scaling) {
+    if (!row_scaling) {
+      lu.compute(G);
+      return lu.isInvertible();
+    }
+    row_scale = G.cwiseAbs().rowwise().maxCoeff();
+    for (Eigen::Index i = 0; i < row_scale.size(); ++i) {
+      if (!(row_scale[i] > 0.0) || !std::isfinite(row_scale[i])) return false;
+      row_scale[i] = 1.0 / row_scale[i];
+    }
+    lu.compute(row_scale.asDiagonal() * G);
+    return lu.isInvertible();
+  }
+  // -G^{-1} rhs, with the factorisation of Factorise.
+  template <class Rhs>
+  typename Rhs::PlainObject NegativeSolve(bool row_scaling, const Rhs& rhs) {
+    if (row_scaling) return -lu.solve(row_scale.asDiagonal() * rhs);
+    return -lu.solve(rhs);
+  }
 };
 
 ControlSolver::ControlSolver(const Problem& problem, ControlSolverOptions options)
@@ -35,6 +57,7 @@ ControlSolver::ControlSolver(const Problem& problem, ControlSolverOptions option
   du_.resize(m_);
   dgdu_.resize(static_cast<size_t>(problem.Pattern(Block::kDgDu).nnz()));
   dense_->G.resize(m_, m_);
+  dense_->B.resize(m_, 2 * problem.NumStates());
 }
 
 ControlSolver::~ControlSolver() = default;
@@ -91,26 +114,10 @@ EvalStatus ControlSolver::Solve(costate_point* p, double* u, bool bounded, const
     if (!st.ok()) return st;
     d.G.setZero();
     for (int e = 0; e < pattern.nnz(); ++e) d.G(pattern.row[e], pattern.col[e]) = dgdu_[e];
-    bool invertible = true;
-    if (options_.row_scaling) {
-      d.row_scale = d.G.cwiseAbs().rowwise().maxCoeff();
-      for (int i = 0; i < m_ && invertible; ++i) {
-        invertible = d.row_scale[i] > 0.0 && std::isfinite(d.row_scale[i]);
-        d.row_scale[i] = 1.0 / d.row_scale[i];
-      }
-      if (invertible) d.lu.compute(d.row_scale.asDiagonal() * d.G);
-    } else {
-      d.lu.compute(d.G);
-    }
-    if (!invertible || !d.lu.isInvertible())
+    if (!d.Factorise(options_.row_scaling))
       return EvalFailure(COSTATE_NONFINITE,
                          "singular dg/du in the control equations" + where() + " (Newton iteration " + std::to_string(it) + ")");
-    Eigen::Map<Eigen::VectorXd> du(du_.data(), m_);
-    const Eigen::Map<const Eigen::VectorXd> g(g_.data(), m_);
-    if (options_.row_scaling)
-      du = -d.lu.solve(d.row_scale.asDiagonal() * g);
-    else
-      du = -d.lu.solve(g);
+    Eigen::Map<Eigen::VectorXd>(du_.data(), m_) = d.NegativeSolve(options_.row_scaling, Eigen::Map<const Eigen::VectorXd>(g_.data(), m_));
     bool small = true;
     for (int i = 0; i < m_; ++i) small = small && std::fabs(du_[i]) <= tol * (1.0 + std::fabs(u[i]));
     const double g_norm = MaxAbs(g_.data(), m_);
@@ -159,6 +166,21 @@ EvalStatus ControlSolver::Solve(costate_point* p, double* u, bool bounded, const
   return EvalFailure(COSTATE_NONFINITE, "the control equations did not converge" + where() + " in " +
                                             std::to_string(options_.max_iterations) + " Newton iterations (|g| = " +
                                             ShortNumber(MaxAbs(g_.data(), m_)) + ")");
+}
+
+bool ControlSolver::Derivatives(const double* dgdu, const double* dgdy, double* dudy) {
+  Dense& d = *dense_;
+  const BlockPattern& pgu = problem_.Pattern(Block::kDgDu);
+  const BlockPattern& pgy = problem_.Pattern(Block::kDgDy);
+  const int ny = 2 * problem_.NumStates();
+  d.G.setZero();
+  for (int e = 0; e < pgu.nnz(); ++e) d.G(pgu.row[e], pgu.col[e]) = dgdu[e];
+  d.B.setZero();
+  for (int e = 0; e < pgy.nnz(); ++e) d.B(pgy.row[e], pgy.col[e]) = dgdy[e];
+  if (!d.Factorise(options_.row_scaling)) return false;
+  using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  Eigen::Map<RowMajor>(dudy, m_, ny) = d.NegativeSolve(options_.row_scaling, d.B);
+  return true;
 }
 
 }  // namespace costate

@@ -42,9 +42,8 @@ struct Discretisation::Workspace {
   std::vector<double> ybar, delta, u, u_trial, u_best, g, zeros_u, guess;
   std::optional<ControlSolver> controls;  // g(ybar, u) = 0 within the bounds
   std::vector<double> mv, dmv, dndy, dndu, dgdy, dgdu, block_m, block_d, out;
-  Eigen::MatrixXd G, B;
+  Eigen::MatrixXd G;  // dg/du, for d2H/du2
   Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> dudy;
-  Eigen::FullPivLU<Eigen::MatrixXd> lu;
   // d2H/du2 (the symmetric part of dg/du), its eigen-decomposition and its lowest eigenvector.
   Eigen::MatrixXd hessian;
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen;
@@ -133,7 +132,6 @@ std::unique_ptr<Discretisation::Workspace> Discretisation::MakeWorkspace() const
   ws.out.resize(std::max({bc_nnz, nc_, 2, ny_ + r_}));
   ws.G.resize(m_, m_);
   ws.controls.emplace(problem_, ControlSolverOptions{options_.control_max_iterations, options_.control_tolerance, false});
-  ws.B.resize(m_, ny_);
   ws.dudy.resize(m_, ny_);
   if (momentum_form_) {
     ws.A0.resize(n_, n_);
@@ -981,9 +979,6 @@ EvalStatus Discretisation::Jacobian(const double* z, double* values) {
       if (!(st = CheckPluginOutput(rc, ws.dgdy.data(), static_cast<int>(ws.dgdy.size()), "eval_dg_dy",
                              g_namer(Block::kDgDy, "eval_dg_dy", false), where)).ok())
         return st;
-      const BlockPattern& pgy = problem_.Pattern(Block::kDgDy);
-      ws.B.setZero();
-      for (int e = 0; e < pgy.nnz(); ++e) ws.B(pgy.row[e], pgy.col[e]) = ws.dgdy[e];
       if (fixed_controls_) {  // EstimateCostates: the controls are held
         ws.dudy.setZero();
       } else {
@@ -992,14 +987,9 @@ EvalStatus Discretisation::Jacobian(const double* z, double* values) {
                                g_namer(Block::kDgDu, "eval_dg_du", true), where)).ok())
           return st;
         // Implicit function theorem: du/dy = -(dg/du)^{-1} dg/dy.
-        const BlockPattern& pgu = problem_.Pattern(Block::kDgDu);
-        ws.G.setZero();
-        for (int e = 0; e < pgu.nnz(); ++e) ws.G(pgu.row[e], pgu.col[e]) = ws.dgdu[e];
-        ws.lu.compute(ws.G);
-        if (!ws.lu.isInvertible())
+        if (!ws.controls->Derivatives(ws.dgdu.data(), ws.dgdy.data(), ws.dudy.data()))
           return EvalFailure(COSTATE_NONFINITE, "singular dg/du in the control equations" + where() +
                                                 ": the controls are not locally unique functions of y");
-        ws.dudy = -ws.lu.solve(ws.B);
       }
       if (momentum_form_) {
         return MomentumJacobian(k, values, ws);

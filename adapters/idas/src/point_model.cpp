@@ -51,8 +51,6 @@ PointModel::PointModel(const Problem& problem, std::vector<double> constants, co
   dgdy_.resize(problem_.Pattern(Block::kDgDy).nnz());
   dgdu_.resize(problem_.Pattern(Block::kDgDu).nnz());
   out_.resize(ny_);
-  G_.resize(m_, m_);
-  B_.resize(m_, ny_);
   dudy_.resize(m_, ny_);
   BuildPattern();
 }
@@ -175,18 +173,11 @@ EvalStatus PointModel::SolveControls(double z) {
   return first.ok() ? EvalFailure(COSTATE_NONFINITE, "no start for the control equations" + where) : first;
 }
 
-bool PointModel::FactoriseDgDu() {
-  row_scale_ = G_.cwiseAbs().rowwise().maxCoeff();
-  for (int i = 0; i < m_; ++i) {
-    if (!(row_scale_[i] > 0.0) || !std::isfinite(row_scale_[i])) return false;
-    row_scale_[i] = 1.0 / row_scale_[i];
-  }
-  lu_.compute(row_scale_.asDiagonal() * G_);
-  return lu_.isInvertible();
-}
 
 // The bounded damped Newton of the collocation (plugin/control_solver.hpp), with the rows of dg/du
-// equilibrated (FactoriseDgDu says why).
+// equilibrated: the control equations of different controls can differ by orders of magnitude (a
+// steering rate beside a force rate), and FullPivLU's rank threshold, relative to the largest pivot,
+// would call such a system singular.
 EvalStatus PointModel::NewtonControls(const std::string& where, std::vector<double>* u) {
   auto at = [&] { return where; };
   bool bounded = false;
@@ -252,16 +243,9 @@ EvalStatus PointModel::Jacobian(double z, const double* y, const double* yp, dou
     rc = model.eval_dg_du(&point_, dgdu_.data());
     if (!(st = Check(rc, dgdu_.data(), static_cast<int>(dgdu_.size()), "eval_dg_du", g_name(Block::kDgDu), where)).ok())
       return st;
-    const BlockPattern& pgu = problem_.Pattern(Block::kDgDu);
-    const BlockPattern& pgy = problem_.Pattern(Block::kDgDy);
-    G_.setZero();
-    for (int e = 0; e < pgu.nnz(); ++e) G_(pgu.row[e], pgu.col[e]) = dgdu_[e];
-    B_.setZero();
-    for (int e = 0; e < pgy.nnz(); ++e) B_(pgy.row[e], pgy.col[e]) = dgdy_[e];
-    if (!FactoriseDgDu())
+    if (!controls_.Derivatives(dgdu_.data(), dgdy_.data(), dudy_.data()))
       return EvalFailure(COSTATE_NONFINITE, "singular dg/du in the control equations" + where +
                                             ": the controls are not locally unique functions of y");
-    dudy_ = -lu_.solve(row_scale_.asDiagonal() * B_);
     const double* dudy = dudy_.data();
     for (size_t q = 0; q < prod_pos_.size(); ++q) values[prod_pos_[q]] += dndu_[prod_entry_[q]] * dudy[prod_dudy_[q]];
   }

@@ -69,11 +69,6 @@ class PointModel {
   void Prepare(double z, const double* y);  // data at z and the point struct
   EvalStatus SolveControls(double z);
   EvalStatus NewtonControls(const std::string& where, std::vector<double>* u);
-  // Factorises G_ with its rows scaled to unit maximum (row_scale_): the control equations of
-  // different controls can differ by orders of magnitude (a steering rate beside a force rate), and
-  // FullPivLU's rank threshold, relative to the largest pivot, would call such a system singular.
-  // False when a row is zero or the scaled matrix is singular.
-  bool FactoriseDgDu();
 
   Problem problem_;
   std::vector<double> constants_;
@@ -87,10 +82,7 @@ class PointModel {
   std::vector<double> u_, warm_, hint_, guess_, frozen_;
   bool frozen_given_ = false;
   std::vector<double> mv_, dmv_, dndy_, dndu_, dgdy_, dgdu_, out_;
-  Eigen::MatrixXd G_, B_;
   Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> dudy_;
-  Eigen::FullPivLU<Eigen::MatrixXd> lu_;
-  Eigen::VectorXd row_scale_;
   costate_point point_{};
 
   SparsePattern pattern_;

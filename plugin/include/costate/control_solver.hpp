@@ -44,6 +44,10 @@ class ControlSolver {
   // The damped Newton on g = 0 from u (inside the bounds when bounded): natural monotonicity test
   // on |g|, a step that would reach a bound goes half way to it. The root is left in u.
   EvalStatus Solve(costate_point* point, double* u, bool bounded, const std::function<std::string()>& where);
+  // The implicit function theorem at a root: du/dy = -(dg/du)^{-1} dg/dy from the plugin's dg/du
+  // and dg/dy values (in their patterns' order) into dudy, m x 2n row-major. False when dg/du is
+  // singular (the controls are not locally unique functions of y).
+  bool Derivatives(const double* dgdu, const double* dgdy, double* dudy);
   // Lower bounds (m) then upper bounds (m) of the last StartInside; infinite where there is none.
   const std::vector<double>& Bounds() const { return bounds_; }
 
