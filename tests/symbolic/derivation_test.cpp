@@ -743,24 +743,31 @@ boundary: {initial: {x: 1}}
   CHECK(o.u_upper[0].is_equal(o.infinity));
 }
 
+namespace {
+
+// A point-mass pendulum of length L in natural coordinates (x, y), posed in its angle th through
+// `independent:`; `ends` adds the boundary and guess sections.
+std::string IndependentPendulum(const std::string& length, const std::string& ends) {
+  return "name: p\ndomain: [0, 2]\nconstants: {L: " + length + "}\nstates: [x, y, vx, vy]\ncontrols: [u]\n"
+         "lagrangian:\n"
+         "  coordinates: {x: vx, y: vy}\n"
+         "  kinetic: (vx^2 + vy^2)/2\n"
+         "  forces: {x: u*y, y: -u*x}\n"
+         "  constraints: [x^2 + y^2 - L^2]\n"
+         "  independent: {coordinates: {th: om}, positions: {x: L*sin(th), y: L*cos(th)}}\n"
+         "cost: {lagrange: u^2}\n" + ends;
+}
+
+}  // namespace
+
 // An end given in independent coordinates maps to every generalised coordinate and rate through
 // q = Q(theta) + mu grad Phi(Q), v = Q_theta omega + nu grad Phi(Q) (docs/model-format.md): the
 // initial end on the manifold (no offsets), the final end with its angle and both offsets free, and
 // the guess mapped onto the manifold (omega = d theta/dt).
 TEST_CASE("independent coordinates: the boundary maps and the guess of a pendulum", "[symbolic]") {
   TempDir dir;
-  const std::string path = dir.Write(
-      "pendulum.yaml",
-      "name: p\ndomain: [0, 2]\nconstants: {L: 1.5}\nstates: [x, y, vx, vy]\ncontrols: [u]\n"
-      "lagrangian:\n"
-      "  coordinates: {x: vx, y: vy}\n"
-      "  kinetic: (vx^2 + vy^2)/2\n"
-      "  forces: {x: u*y, y: -u*x}\n"
-      "  constraints: [x^2 + y^2 - L^2]\n"
-      "  independent: {coordinates: {th: om}, positions: {x: L*sin(th), y: L*cos(th)}}\n"
-      "cost: {lagrange: u^2}\n"
-      "boundary: {initial: {th: 0.5, om: 2}, final: {om: 0}}\n"
-      "guess: {states: {th: 0.5 + t^2}}\n");
+  const std::string path = dir.Write("pendulum.yaml", IndependentPendulum("1.5", "boundary: {initial: {th: 0.5, om: 2}, final: {om: 0}}\n"
+                                                                         "guess: {states: {th: 0.5 + t^2}}\n"));
   Ocp o = ParseModel(path);
   REQUIRE(o.param_names == std::vector<std::string>{"th_final", "constraint1_final", "constraint1_rate_final"});
   const GiNaC::ex L = o.c[0], th = o.rho[0], mu = o.rho[1], nu = o.rho[2];
@@ -789,17 +796,7 @@ TEST_CASE("independent coordinates: the boundary maps and the guess of a pendulu
 // them, mapped onto the manifold; one fixed at 0 counts as fixed (an empty GiNaC ex is 0 too).
 TEST_CASE("independent coordinates: the default guess is the straight line in the coordinate", "[symbolic]") {
   TempDir dir;
-  const std::string path = dir.Write(
-      "pendulum.yaml",
-      "name: p\ndomain: [0, 2]\nconstants: {L: 1}\nstates: [x, y, vx, vy]\ncontrols: [u]\n"
-      "lagrangian:\n"
-      "  coordinates: {x: vx, y: vy}\n"
-      "  kinetic: (vx^2 + vy^2)/2\n"
-      "  forces: {x: u*y, y: -u*x}\n"
-      "  constraints: [x^2 + y^2 - L^2]\n"
-      "  independent: {coordinates: {th: om}, positions: {x: L*sin(th), y: L*cos(th)}}\n"
-      "cost: {lagrange: u^2}\n"
-      "boundary: {initial: {th: 0, om: 0}, final: {th: 0.6, om: 0}}\n");
+  const std::string path = dir.Write("pendulum.yaml", IndependentPendulum("1", "boundary: {initial: {th: 0, om: 0}, final: {th: 0.6, om: 0}}\n"));
   Ocp o = ParseModel(path);
   // th(t) = 0.3 t, compared at t = 1.3 with L = 1 (the model's numbers are parsed at CLN's precision).
   auto at = [&](const GiNaC::ex& e) {

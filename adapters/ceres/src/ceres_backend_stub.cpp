@@ -15,6 +15,8 @@ bool CeresBackend::Available(std::string* reason) const {
   return false;
 }
 
+// Not reached through SolverBackend::Solve, whose prologue reports an unavailable backend first;
+// it must exist (DoSolve is pure virtual) and gives the same answer.
 SolveResult CeresBackend::DoSolve(NonlinearSystem&, std::vector<double>*) {
   SolveResult result;
   result.backend = Name();

@@ -387,7 +387,7 @@ NewtonSummary NewtonSolver::Solve(NonlinearSystem& system, std::vector<double>* 
 // One Solve: the workspace (iterates, corrections, weights, the summary it fills) and the steps of
 // an iteration (method.md section 6): the Jacobian and its factorisation, the Newton correction,
 // the predicted damping, the search for a damping that passes the monotonicity test, and the
-// acceptance. A step that ends the solve returns false after Finish.
+// acceptance. A step that ends the solve returns false after Finish (Stop: the iterate written back first).
 class NewtonSolver::Run {
  public:
   Run(NewtonSolver& solver, NonlinearSystem& system, double* z_out)
@@ -452,7 +452,7 @@ class NewtonSolver::Run {
     if (log) *log << summary.BriefReport() << "\n";
     return false;
   }
-  bool Fail(NewtonStatus status, std::string message) {
+  bool Stop(NewtonStatus status, std::string message) {
     WriteBack();
     return Finish(status, std::move(message));
   }
@@ -559,7 +559,7 @@ class NewtonSolver::Run {
       ++summary.jacobian_evaluations;
     }
     if (evaluation != Evaluation::kOk)
-      return Fail(NewtonStatus::kEvaluationFailed, "Jacobian at iteration " + std::to_string(k) + ": " + message);
+      return Stop(NewtonStatus::kEvaluationFailed, "Jacobian at iteration " + std::to_string(k) + ": " + message);
     LinearSolverStatus factor_status;
     {
       ScopedTimer timer(&summary.timings.factorisation);
@@ -570,10 +570,10 @@ class NewtonSolver::Run {
       std::string what = column >= 0 && column < n
                              ? "no pivot for " + SafeUnknownName(system, column) + " (column " + std::to_string(column) + ")"
                              : linear->message();
-      return Fail(NewtonStatus::kSingularJacobian, "Jacobian is singular at iteration " + std::to_string(k) + ": " + what);
+      return Stop(NewtonStatus::kSingularJacobian, "Jacobian is singular at iteration " + std::to_string(k) + ": " + what);
     }
     if (factor_status != LinearSolverStatus::kOk)
-      return Fail(NewtonStatus::kLinearSolverFailed, "factorisation at iteration " + std::to_string(k) + ": " + linear->message());
+      return Stop(NewtonStatus::kLinearSolverFailed, "factorisation at iteration " + std::to_string(k) + ": " + linear->message());
     ComputeRowScale(*pattern, values, weight, &row_scale);
     record->scaled_residual = ScaledResidual(f, row_scale);
     if (k == 0) summary.initial_scaled_residual = record->scaled_residual;
@@ -584,10 +584,10 @@ class NewtonSolver::Run {
   // ---- Step 1: the Newton correction dZ = -J_k^{-1} F(Z^k) and its scaled norm.
   bool NewtonCorrection(int k, NewtonIterationRecord* record) {
     if (!SolveCorrection(f, &dz))
-      return Fail(NewtonStatus::kLinearSolverFailed, "solve at iteration " + std::to_string(k) + ": " + linear->message());
+      return Stop(NewtonStatus::kLinearSolverFailed, "solve at iteration " + std::to_string(k) + ": " + linear->message());
     if (!AllFinite(dz)) {
       // Only a (numerically) singular matrix produces this from finite data.
-      return Fail(NewtonStatus::kSingularJacobian, "Newton correction at iteration " + std::to_string(k) +
+      return Stop(NewtonStatus::kSingularJacobian, "Newton correction at iteration " + std::to_string(k) +
                                                        " is not finite (Jacobian numerically singular, rcond " +
                                                        FormatDouble(linear->statistics().last_rcond) + ")");
     }
@@ -625,7 +625,7 @@ class NewtonSolver::Run {
     summary.history.push_back(*record);
     if (opt.record_iterates) summary.iterates.push_back(z);
     if (log) PrintRow(*log, *record);
-    Fail(NewtonStatus::kConverged, "");
+    Stop(NewtonStatus::kConverged, "");
     return summary;
   }
 
@@ -633,7 +633,7 @@ class NewtonSolver::Run {
   // yet the iterate is as accurate as the arithmetic allows.
   bool AtRoundoffLevel() const { return norm_dz <= opt.roundoff_factor * opt.tolerance; }
   bool FinishAtRoundoffLevel(int k) {
-    return Fail(NewtonStatus::kConverged, "the correction " + FormatDouble(norm_dz) + " stagnates at the round-off level (tolerance " +
+    return Stop(NewtonStatus::kConverged, "the correction " + FormatDouble(norm_dz) + " stagnates at the round-off level (tolerance " +
                                               FormatDouble(opt.tolerance) + ", accepted below " + FormatDouble(opt.roundoff_factor) +
                                               " times it) at iteration " + std::to_string(k));
   }
@@ -651,7 +651,7 @@ class NewtonSolver::Run {
     record->predicted_damping = lambda;
     if (!(lambda >= opt.lambda_min)) {
       if (AtRoundoffLevel()) return FinishAtRoundoffLevel(k);
-      return Fail(NewtonStatus::kDampingTooSmall,
+      return Stop(NewtonStatus::kDampingTooSmall,
                   "predicted damping factor " + FormatDouble(lambda) + " below lambda_min " + FormatDouble(opt.lambda_min) +
                       " at iteration " + std::to_string(k) +
                       " (the problem is too nonlinear from this point: try continuation or a better start)");
@@ -707,7 +707,7 @@ class NewtonSolver::Run {
       for (int i = 0; i < n; ++i) z_trial[i] = z[i] + lambda * dz[i];
       if (!EvaluateAt(z_trial, &f_trial)) {
         if (evaluation == Evaluation::kFatal)
-          return Fail(NewtonStatus::kEvaluationFailed, "residual at a trial point of iteration " + std::to_string(k) + ": " + message);
+          return Stop(NewtonStatus::kEvaluationFailed, "residual at a trial point of iteration " + std::to_string(k) + ": " + message);
         // Outside the domain of the model (a NaN, a barrier crossed): a shorter step may be inside.
         ++summary.rejected_trials;
         rejected = std::min(rejected, lambda);
@@ -717,7 +717,7 @@ class NewtonSolver::Run {
           break;
         }
         if (!Reduce(0.5 * lambda)) {
-          return Fail(NewtonStatus::kDampingTooSmall, "damping factor reached lambda_min " + FormatDouble(opt.lambda_min) +
+          return Stop(NewtonStatus::kDampingTooSmall, "damping factor reached lambda_min " + FormatDouble(opt.lambda_min) +
                                                           " at iteration " + std::to_string(k) +
                                                           "; the last trial point could not be evaluated: " + message);
         }
@@ -726,7 +726,7 @@ class NewtonSolver::Run {
 
       // Simplified correction with the same factorisation: dZbar = -J_k^{-1} F(trial).
       if (!SolveCorrection(f_trial, &dzbar))
-        return Fail(NewtonStatus::kLinearSolverFailed, "solve at iteration " + std::to_string(k) + ": " + linear->message());
+        return Stop(NewtonStatus::kLinearSolverFailed, "solve at iteration " + std::to_string(k) + ": " + linear->message());
       norm_dzbar = ScaledNorm(dzbar, weight);
       theta = norm_dzbar / norm_dz;
       // Corrected (a-posteriori) damping mu' = (1/2) ||dZ|| lambda^2 / ||dZbar - (1 - lambda) dZ||.
@@ -764,7 +764,7 @@ class NewtonSolver::Run {
       // a-posteriori estimate tiny although a step a tenth as long passes the test.
       if (!Reduce(std::isnan(mu_prime) ? 0.5 * lambda : std::max(std::min(mu_prime, 0.5 * lambda), opt.min_reduction * lambda))) {
         if (AtRoundoffLevel()) return FinishAtRoundoffLevel(k);
-        return Fail(NewtonStatus::kDampingTooSmall,
+        return Stop(NewtonStatus::kDampingTooSmall,
                     "damping factor reached lambda_min " + FormatDouble(opt.lambda_min) + " at iteration " + std::to_string(k) +
                         " without passing the monotonicity test (contraction " + FormatDouble(theta) +
                         "); the problem may have no solution near this start");
@@ -827,7 +827,7 @@ class NewtonSolver::Run {
         if (opt.record_iterates) summary.iterates.back() = z;
       }
     }
-    Fail(NewtonStatus::kConverged, "");
+    Stop(NewtonStatus::kConverged, "");
     return summary;
   }
 
@@ -845,7 +845,7 @@ class NewtonSolver::Run {
       keep_going = false;
       stop_reason = "the iteration callback threw an unknown exception";
     }
-    return keep_going || Fail(NewtonStatus::kInterrupted, stop_reason);
+    return keep_going || Stop(NewtonStatus::kInterrupted, stop_reason);
   }
 
   NewtonSolver& solver_;
