@@ -48,6 +48,23 @@ add_subdirectory(symbolic)
 add_subdirectory(adapters)
 add_subdirectory(run)
 add_subdirectory(cli)
+# The Python package (python/): pybind11 and the interpreter's headers (Debian: pybind11-dev,
+# python3-dev). The system interpreter comes first: a pyenv or virtualenv python3 earlier on PATH
+# lacks Debian's numpy, matplotlib and pytest.
+option(COSTATE_PYTHON "Build the Python package costate (python/)" ON)
+if(COSTATE_PYTHON)
+  if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python_EXECUTABLE /usr/bin/python3)
+  endif()
+  set(PYBIND11_FINDPYTHON ON)
+  find_package(Python COMPONENTS Interpreter Development.Module)
+  find_package(pybind11 CONFIG)
+  if(pybind11_FOUND AND Python_FOUND)
+    add_subdirectory(python)
+  else()
+    message(WARNING "costate: no pybind11 or Python headers (apt install pybind11-dev python3-dev): the Python package is not built")
+  endif()
+endif()
 costate_install_package()
 
 if(COSTATE_BUILD_TESTS)

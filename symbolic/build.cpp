@@ -29,14 +29,6 @@ double SecondsSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
-std::string CacheDirectory(const BuildOptions& options) {
-  if (!options.cache_dir.empty()) return options.cache_dir;
-  if (const char* env = std::getenv("COSTATE_CACHE_DIR"); env && *env) return env;
-  if (const char* xdg = std::getenv("XDG_CACHE_HOME"); xdg && *xdg) return std::string(xdg) + "/costate";
-  if (const char* home = std::getenv("HOME"); home && *home) return std::string(home) + "/.cache/costate";
-  return (fs::temp_directory_path() / "costate-cache").string();
-}
-
 std::string ShellQuote(const std::string& s) {
   std::string out = "'";
   for (char ch : s) out += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
@@ -65,6 +57,14 @@ bool Fingerprint(const fs::path& file, std::uintmax_t* size, std::string* checks
 }
 
 }  // namespace
+
+std::string CacheDirectory(const BuildOptions& options) {
+  if (!options.cache_dir.empty()) return options.cache_dir;
+  if (const char* env = std::getenv("COSTATE_CACHE_DIR"); env && *env) return env;
+  if (const char* xdg = std::getenv("XDG_CACHE_HOME"); xdg && *xdg) return std::string(xdg) + "/costate";
+  if (const char* home = std::getenv("HOME"); home && *home) return std::string(home) + "/.cache/costate";
+  return (fs::temp_directory_path() / "costate-cache").string();
+}
 
 GeneratedSources Generate(const std::string& model_path, const std::string& out_dir, const GenerateOptions& options) {
   auto start = std::chrono::steady_clock::now();

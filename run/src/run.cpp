@@ -239,8 +239,7 @@ void Run::Impl::Setup() {
     backend = MakeConfiguredBackend(options.solver, options.solver_options);
   }
   const Problem& problem = model.GetProblem();
-  Discretisation::DataTables tables = LoadDataTables(model, options.data, options.interpolation);
-  for (auto& [name, table] : options.tables) tables.insert_or_assign(name, table);
+  Discretisation::DataTables tables = LoadDataTables(model, options.data, options.interpolation, options.tables);
 
   // `domain: [0, L]`: the mesh ends at L's value, a set L included (an unknown name is reported by
   // SetConstant below).

@@ -43,10 +43,12 @@ struct DataSource {
   std::string file;
 };
 
-// The model file's default tables (relative to it), then `sources` in order (a later one wins):
-// every data function needs a table, and every file must exist (InputError naming both).
+// The model file's default tables (relative to Model::DataDirectory()), then `sources` in order,
+// then the tables `given` directly (a later one wins): every data function needs a table, every
+// file must exist and every given table must be a data function's (InputError naming both).
 std::map<std::string, DataTable> LoadDataTables(const Model& model, const std::vector<DataSource>& sources,
-                                                const std::string& interpolation = "linear");
+                                                const std::string& interpolation = "linear",
+                                                const std::map<std::string, DataTable>& given = {});
 
 // Where the first solve starts (method.md section 3, "Starts").
 enum class Start {

@@ -89,6 +89,10 @@ struct BuildResult {
   double compile_seconds = 0;
 };
 
+// The plugin cache: options.cache_dir, else $COSTATE_CACHE_DIR, else $XDG_CACHE_HOME/costate,
+// else ~/.cache/costate.
+std::string CacheDirectory(const BuildOptions& options = {});
+
 // Generates and compiles the model into a plugin, or returns the cached one for the same hash.
 BuildResult BuildPlugin(const std::string& model_path, const BuildOptions& options = {});
 
