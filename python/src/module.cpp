@@ -463,10 +463,10 @@ PyResult LoadResult(const std::string& folder, const std::optional<std::string>&
   if (summary.contains("objective") && py::isinstance<py::dict>(summary["objective"]) &&
       summary["objective"].contains("total") && !summary["objective"]["total"].is_none())
     r.objective = summary["objective"]["total"].cast<double>();
-  if (summary.contains("iterations") && py::isinstance<py::int_>(summary["iterations"]))
-    r.iterations = summary["iterations"].cast<int>();
-  if (summary.contains("sensitivity") && py::isinstance<py::dict>(summary["sensitivity"]))
-    for (const auto& [key, value] : py::cast<py::dict>(summary["sensitivity"]))
+  if (summary.contains("total_iterations") && py::isinstance<py::int_>(summary["total_iterations"]))
+    r.iterations = summary["total_iterations"].cast<int>();
+  if (summary.contains("sensitivity_dJ_dc") && py::isinstance<py::dict>(summary["sensitivity_dJ_dc"]))
+    for (const auto& [key, value] : py::cast<py::dict>(summary["sensitivity_dJ_dc"]))
       if (!value.is_none()) r.sensitivity.push_back({py::str(key), value.cast<double>()});
   return r;
 }
