@@ -24,3 +24,16 @@ example, cli = float(printed["objective"]), summary["objective"]["total"]
 print(f"objective: example {example!r}, costate solve {cli!r}")
 assert abs(example - cli) <= 1e-12 * max(1.0, abs(cli)), "the installed example's objective differs from the command's"
 PY
+# The installed Python package (when the build has one): imported from the prefix alone, the same objective.
+if [ -e "$build/python/costate/__init__.py" ]; then
+  site="$work/prefix/$(/usr/bin/python3 -c 'import sys; print("lib/python%d.%d/site-packages" % sys.version_info[:2])')"
+  PYTHONPATH="$site" /usr/bin/python3 - "$model" "$work/cli/summary.json" "$site" <<'PY'
+import json, sys
+import costate
+assert costate.__file__.startswith(sys.argv[3]), costate.__file__
+r = costate.Model(sys.argv[1]).solve(mesh=100)
+cli = json.load(open(sys.argv[2]))["objective"]["total"]
+print(f"objective: installed Python package {r.objective!r}, costate solve {cli!r}")
+assert r.converged and abs(r.objective - cli) <= 1e-12 * max(1.0, abs(cli)), "the installed Python package differs from the command"
+PY
+fi
