@@ -83,6 +83,7 @@ void LineSink::Emit() {
   } catch (...) {
     failed_ = true;
     error_ = std::current_exception();
+    *stop_ = true;
   }
 }
 
@@ -375,7 +376,12 @@ PyResult SolveModel(const PyModel& self, const std::optional<int>& mesh, const s
     run.intervals = *mesh;
   }
   if (set)
-    for (const auto& [key, value] : *set) run.constants.push_back({py::str(key), value.cast<double>()});
+    for (const auto& [key, value] : *set) {
+      const std::string name = py::str(key);
+      if (py::isinstance<py::str>(value) || !PyNumber_Check(value.ptr()))
+        throw py::value_error("set['" + name + "']: a number, not " + std::string(py::str(py::repr(value))));
+      run.constants.push_back({name, PyFloat_AsDouble(value.ptr())});
+    }
   run.interpolation = interpolation;
   AddData(data, interpolation, &run);
   run.solver = solver;
@@ -405,7 +411,7 @@ PyResult SolveModel(const PyModel& self, const std::optional<int>& mesh, const s
   std::atomic<bool> interrupt{false};
   run.interrupt = &interrupt;
   const py::object progress_callback = LineCallback(progress), log_callback = LineCallback(log);
-  LineSink progress_sink(progress_callback), log_sink(log_callback);
+  LineSink progress_sink(progress_callback, &interrupt), log_sink(log_callback, &interrupt);
   std::ostream progress_stream(&progress_sink), log_stream(&log_sink);
   if (!progress_callback.is_none()) run.progress = &progress_stream;
   if (!log_callback.is_none()) run.log = &log_stream;
@@ -419,7 +425,6 @@ PyResult SolveModel(const PyModel& self, const std::optional<int>& mesh, const s
         result = solve.Solve();
         progress_stream.flush();
         log_stream.flush();
-        if (progress_sink.Failed() || log_sink.Failed()) interrupt = true;
       },
       &interrupt);
   progress_sink.Rethrow();

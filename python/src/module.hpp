@@ -7,6 +7,7 @@
 #include <pybind11/pybind11.h>
 
 #include <map>
+#include <atomic>
 #include <exception>
 #include <mutex>
 #include <streambuf>
@@ -28,11 +29,11 @@ std::vector<double> ToVector(const py::handle& object, const std::string& what);
 
 // A streambuf that collects characters and calls `sink(line)` (the line without its newline) with the
 // GIL held, from whichever thread writes. The first Python exception the sink raises is kept
-// (Failed(), Rethrow()) and later lines are dropped, so a solve on another thread is never unwound
-// by Python.
+// (Failed(), Rethrow()), *stop is set (the solve ends at its next evaluation) and later lines are
+// dropped, so a solve on another thread is never unwound by Python.
 class LineSink : public std::streambuf {
  public:
-  explicit LineSink(py::object sink) : sink_(std::move(sink)) {}
+  LineSink(py::object sink, std::atomic<bool>* stop) : sink_(std::move(sink)), stop_(stop) {}
   ~LineSink() override;
   bool Failed() const { return failed_; }
   void Rethrow();  // with the GIL held
@@ -43,6 +44,7 @@ class LineSink : public std::streambuf {
  private:
   void Emit();
   py::object sink_;
+  std::atomic<bool>* stop_;
   std::string line_;
   bool failed_ = false;
   std::exception_ptr error_;

@@ -136,6 +136,23 @@ def test_bad_input_is_an_input_error_with_a_suggestion(pendulum):
         costate.Model(os.path.join(SOURCE, "examples", "no_such_model.yaml"))
     with pytest.raises(ValueError, match="mesh: a positive number of intervals"):
         pendulum.solve(mesh=0)
+    with pytest.raises(ValueError, match=r"set\['m'\]: a number, not 'heavy'"):
+        pendulum.solve(set={"m": "heavy"})
+
+
+def test_an_exception_in_a_callback_stops_the_solve_and_is_raised(pendulum):
+    lines = []
+
+    def log(line):
+        lines.append(line)
+        if len(lines) == 2:
+            raise RuntimeError("enough")
+    with pytest.raises(RuntimeError, match="enough"):
+        pendulum.solve(log=log)
+    seen = len(lines)
+    progress = []
+    r = pendulum.solve(progress=progress.append)
+    assert r.converged and progress and seen == 2
 
 
 def test_a_failed_solve_is_a_result_not_an_exception(pendulum):
