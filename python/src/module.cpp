@@ -391,20 +391,35 @@ PyResult SolveModel(const PyModel& self, const std::optional<int>& mesh, const s
     run.start = start == "direct" ? Start::kDirect : start == "guess" ? Start::kGuess : Start::kAuto;
   else
     throw py::value_error("start: 'auto', 'guess' or 'direct', not '" + start + "'");
+  run.continuation = PhasesFrom(continuation);
   if (!guess.is_none()) {
+    const Problem& problem = self.model->GetProblem();
     if (py::isinstance<PyResult>(guess)) {
       const PyResult& previous = guess.cast<const PyResult&>();
-      if (previous.solution.model_name != self.model->GetProblem().Name())
+      if (previous.solution.model_name != problem.Name())
         throw py::value_error("guess: a result of model '" + previous.solution.model_name + "', not of '" +
-                              self.model->GetProblem().Name() + "'");
+                              problem.Name() + "'");
       run.guess = previous.solution;
+      // By default a warm start continues from the guess's constants to these (nothing when equal).
+      if (continuation.is_none()) {
+        std::vector<std::pair<std::string, double>> from, to;
+        const std::vector<std::string> names = problem.ConstantNames();
+        std::vector<double> values = problem.DefaultConstants();
+        for (const auto& [name, value] : run.constants)
+          if (const int k = problem.FindConstant(name); k >= 0) values[k] = value;
+        for (size_t k = 0; k < names.size(); ++k) {
+          from.push_back({names[k], previous.constants[k]});
+          to.push_back({names[k], values[k]});
+        }
+        run.continuation = ContinuationFromGuess(from, to);
+      }
     } else {
       const std::string file = py::str(py::module_::import("os").attr("fspath")(guess));
       std::vector<std::string> notes;
-      run.guess = ReadGuess(file, self.model->GetProblem(), &notes);
+      run.guess = ReadGuess(file, problem, &notes);
+      if (continuation.is_none()) run.continuation = std::vector<ContinuationPhase>();
     }
   }
-  run.continuation = PhasesFrom(continuation);
   if (!(time_limit >= 0)) throw py::value_error("time_limit: seconds >= 0");
   run.time_limit = time_limit;
 
@@ -443,10 +458,15 @@ void SaveResult(const PyResult& r, const std::string& folder, bool force) {
 }
 
 PyResult LoadResult(const std::string& folder, const std::optional<std::string>& model_file,
-                    const std::optional<std::string>& cache) {
+                    const std::optional<std::string>& cache, const py::object& data, const std::string& interpolation) {
   LoadOptions options;
   if (model_file) options.model_file = *model_file;
   options.build = BuildOptionsFrom(cache);
+  RunOptions tables;  // the data in the forms Model.solve takes
+  AddData(data, interpolation, &tables);
+  options.data = tables.data;
+  options.tables = tables.tables;
+  options.interpolation = interpolation;
   std::unique_ptr<SolvedOutput> solved;
   {
     py::gil_scoped_release release;
@@ -651,9 +671,11 @@ PYBIND11_MODULE(_costate, m) {
                " iterations, " + std::to_string(r.solution.Intervals()) + " intervals>";
       });
 
-  m.def("load", [](const py::object& folder, const std::optional<std::string>& model, const std::optional<std::string>& cache) {
-          return LoadResult(py::str(py::module_::import("os").attr("fspath")(folder)), model, cache);
-        }, py::arg("folder"), py::arg("model") = py::none(), py::arg("cache") = py::none());
+  m.def("load", [](const py::object& folder, const std::optional<std::string>& model, const std::optional<std::string>& cache,
+                   const py::object& data, const std::string& interpolation) {
+          return LoadResult(py::str(py::module_::import("os").attr("fspath")(folder)), model, cache, data, interpolation);
+        }, py::arg("folder"), py::arg("model") = py::none(), py::arg("cache") = py::none(), py::arg("data") = py::none(),
+        py::arg("interpolation") = "linear");
   m.def("solvers", &Solvers);
   m.def("cache_directory", [] { return symbolic::CacheDirectory(); });
   BindTracks(m);

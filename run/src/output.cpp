@@ -108,7 +108,7 @@ SolvedOutput LoadOutput(const std::string& folder, const LoadOptions& options) {
     out.notes.push_back("no constants in the summary: the model's defaults");
   }
 
-  out.tables = LoadDataTables(out.model, options.data, options.interpolation);
+  out.tables = LoadDataTables(out.model, options.data, options.interpolation, options.tables);
   out.solution = Solution::ReadCsv(solution_path.string(), problem, &out.notes);
   if (auto rho = ParametersFromSummary(summary, problem.ParamNames()); !rho.empty()) out.solution.rho = rho;
   return out;

@@ -5,6 +5,7 @@
 #include <sys/resource.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <condition_variable>
 #include <fstream>
@@ -186,6 +187,27 @@ std::vector<ContinuationPhase> ModelContinuation(const Model& model) {
     phases.push_back(phase);
   }
   return phases;
+}
+
+std::vector<ContinuationPhase> ContinuationFromGuess(const std::vector<std::pair<std::string, double>>& from,
+                                                     const std::vector<std::pair<std::string, double>>& to) {
+  ContinuationPhase phase;
+  phase.name = "from the guess's constants";
+  phase.initial_step = 1.0;
+  for (const auto& [name, end] : to) {
+    const auto it = std::find_if(from.begin(), from.end(), [&](const auto& c) { return c.first == name; });
+    if (it == from.end() || it->second == end) continue;
+    ContinuationParameter p;
+    p.name = name;
+    p.start = it->second;
+    p.end = end;
+    // A positive constant changed by more than a factor 10 (a penalty's epsilon) in equal ratios.
+    const double ratio = p.start * p.end > 0 ? std::max(p.start / p.end, p.end / p.start) : 0.0;
+    p.blend = p.start > 0 && ratio > 10 ? Blend::kGeometric : Blend::kLinear;
+    phase.parameters.push_back(p);
+  }
+  if (phase.parameters.empty()) return {};
+  return {phase};
 }
 
 struct Run::Impl {

@@ -34,6 +34,7 @@ struct LoadOptions {
   symbolic::BuildOptions build;
   std::vector<DataSource> data;  // the tables, as for RunOptions::data
   std::string interpolation = "linear";
+  std::map<std::string, DataTable> tables;  // given directly, as RunOptions::tables
 };
 
 // A folder written by a run, loaded back: the model (rebuilt or from the cache), the constants and

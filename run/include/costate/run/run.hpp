@@ -2,17 +2,17 @@
 // its options, continuation) into a Solution and a Summary. `costate solve` is argument parsing
 // over this; a C++ program links costate::costate and does the same (examples/cpp/).
 //
-//   costate::Model model = costate::Model::FromFile("examples/dadebo.yaml");  // cached plugin
+//   costate::Model model = costate::Model::FromFile("examples/pendulum_theta.yaml");  // cached plugin
 //   costate::RunOptions options;
 //   options.intervals = 400;                          // 0: the model file's mesh
-//   options.constants = {{"u_weight", 2.0}};          // like --set
+//   options.constants = {{"tau_epsilon", 1e-4}};      // like --set
 //   options.solver = "kinsol";                        // any name of costate solvers
 //   options.solver_options = {{"max_iterations", "50"}};   // or options.backend, typed
 //   options.progress = &std::cout;                    // a line per continuation step and start
 //   costate::RunResult result = costate::Solve(model, options);
 //   if (result.summary.Converged())
 //     std::cout << result.summary.objective.total << " " << result.solution.costates[0][0] << "\n";
-//   costate::WriteResults(result, "out/dadebo");      // output.hpp: the files of costate solve
+//   costate::WriteResults(result, "out/pendulum");    // output.hpp: the files of costate solve
 //
 // Run never throws for a solver outcome (the Summary's status says what happened, the Solution
 // holds the last iterate). Bad input (an unknown constant or solver option, a missing data table,
@@ -126,5 +126,13 @@ std::unique_ptr<SolverBackend> MakeConfiguredBackend(const std::string& solver,
 
 // The continuation phases a model file declares (its `continuation:` section).
 std::vector<ContinuationPhase> ModelContinuation(const Model& model);
+
+// The continuation of a warm start: from a solution at the constants `from` to a run at `to` (both
+// by name), one phase "from the guess's constants" blending each constant that differs (linearly;
+// geometrically when positive and changed by more than a factor 10), its first step the whole way
+// (halved by the step control when that fails). Empty when no constant differs: the guess is then
+// solved at once.
+std::vector<ContinuationPhase> ContinuationFromGuess(const std::vector<std::pair<std::string, double>>& from,
+                                                     const std::vector<std::pair<std::string, double>>& to);
 
 }  // namespace costate
