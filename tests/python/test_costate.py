@@ -223,6 +223,28 @@ def test_a_warm_start_reduces_the_iterations(pendulum):
     assert again.iterations <= 1
 
 
+def test_a_warm_start_at_other_constants_continues_from_the_guess(pendulum):
+    light = pendulum.solve(mesh=200)
+    cold = pendulum.solve(mesh=200, set={"m": 1.5})
+    warm = pendulum.solve(mesh=200, set={"m": 1.5}, guess=light)
+    assert warm.converged and relative(warm.objective, cold.objective) <= 1e-9
+    assert {step["phase"] for step in warm.summary["continuation"]} == {"from the guess's constants"}
+    again = pendulum.solve(mesh=200, set={"m": 1.5}, guess=warm)
+    assert again.summary["continuation"] == [] and again.iterations <= 1
+
+
+def test_a_lap_saved_with_a_track_loads_back_with_it(tmp_path):
+    track = costate.Track.embedded()
+    r = costate.Model(POINT_MASS).solve(mesh=100, data=[track, track.qss(**QSS)], continuation=False,
+                                        options={"max_iterations": 1})
+    r.save(tmp_path / "lap")
+    with pytest.raises(costate.InputError, match="no table for data function"):
+        costate.load(tmp_path / "lap")
+    back = costate.load(tmp_path / "lap", data=[track, track.qss(**QSS)])
+    np.testing.assert_array_equal(back.states["V"], r.states["V"])
+    assert back.status == r.status == "not converged"
+
+
 def test_save_writes_the_commands_files_and_load_reads_them_back(tmp_path, dadebo):
     r = dadebo.solve(mesh=100)
     out = tmp_path / "d"

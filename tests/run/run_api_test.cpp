@@ -137,3 +137,34 @@ TEST_CASE("progress has one line per continuation step, and the summary lists th
   CHECK(log.str().size() > progress.str().size());
   CHECK(progress.str().find("newton:") == std::string::npos);
 }
+
+TEST_CASE("a warm start continues from the guess's constants to the run's", "[run]") {
+  using costate::ContinuationFromGuess;
+  CHECK(ContinuationFromGuess({{"m", 1.0}, {"g", 9.81}}, {{"m", 1.0}, {"g", 9.81}}).empty());
+  const auto phases = ContinuationFromGuess({{"m", 1.0}, {"eps", 1e-1}, {"g", 9.81}}, {{"m", 1.5}, {"eps", 1e-4}, {"g", 9.81}});
+  REQUIRE(phases.size() == 1);
+  CHECK(phases[0].initial_step == 1.0);
+  REQUIRE(phases[0].parameters.size() == 2);  // g did not change
+  CHECK(phases[0].parameters[0].name == "m");
+  CHECK(phases[0].parameters[0].blend == costate::Blend::kLinear);
+  CHECK(phases[0].parameters[1].name == "eps");
+  CHECK(phases[0].parameters[1].blend == costate::Blend::kGeometric);  // a factor 1000
+  CHECK(phases[0].parameters[1].start == 1e-1);
+  CHECK(phases[0].parameters[1].end == 1e-4);
+
+  // The pendulum solved at m = 1, then at m = 2 from that solution through the phase: the same
+  // solution as a solve of its own at m = 2.
+  const costate::Model model = Example("pendulum_theta");
+  const costate::RunResult light = costate::Solve(model, {});
+  REQUIRE(light.summary.Converged());
+  costate::RunOptions heavy;
+  heavy.constants = {{"m", 2.0}};
+  const costate::RunResult cold = costate::Solve(model, heavy);
+  heavy.guess = light.solution;
+  heavy.continuation = ContinuationFromGuess(light.summary.constants, {{"m", 2.0}});
+  const costate::RunResult warm = costate::Solve(model, heavy);
+  REQUIRE(cold.summary.Converged());
+  REQUIRE(warm.summary.Converged());
+  CHECK(warm.summary.continuation_phase_names == std::vector<std::string>{"from the guess's constants"});
+  CHECK(std::abs(warm.summary.objective.total - cold.summary.objective.total) <= 1e-9 * std::abs(cold.summary.objective.total));
+}
