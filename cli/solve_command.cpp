@@ -73,27 +73,9 @@ struct SolveArgs {
 
 // --continuation-option NAME=VALUE: the step control of RunContinuation (continuation.hpp).
 void SetContinuationOption(ContinuationOptions* options, const std::string& name, const std::string& text) {
-  const double v = ParseNumber(text, "--continuation-option " + name);
-  std::map<std::string, double*> reals = {{"initial_step", &options->initial_step},
-                                          {"min_step", &options->min_step},
-                                          {"max_step", &options->max_step},
-                                          {"growth_factor", &options->growth_factor},
-                                          {"reduction_factor", &options->reduction_factor}};
-  std::map<std::string, int*> integers = {{"quick_iterations", &options->quick_iterations},
-                                          {"max_solves", &options->max_solves}};
-  if (auto it = reals.find(name); it != reals.end()) {
-    *it->second = v;
-  } else if (auto jt = integers.find(name); jt != integers.end()) {
-    if (v != std::floor(v)) BadArgument("--continuation-option " + name + " needs an integer, got '" + text + "'");
-    *jt->second = static_cast<int>(v);
-  } else {
-    std::string names;
-    for (const auto& entry : reals) names += (names.empty() ? "" : ", ") + entry.first;
-    for (const auto& entry : integers) names += ", " + entry.first;
-    BadArgument("unknown --continuation-option '" + name + "' (one of: " + names + ")");
-  }
   std::string why;
-  if (!options->IsValid(&why)) BadArgument("--continuation-option " + name + "=" + text + ": " + why);
+  if (!options->Set(name, ParseNumber(text, "--continuation-option " + name), &why))
+    BadArgument("--continuation-option " + name + "=" + text + ": " + why);
 }
 
 SolveArgs ParseSolveArgs(const std::vector<std::string>& args) {

@@ -368,8 +368,8 @@ PyResult ResultFrom(const std::shared_ptr<const Model>& model, RunResult run, st
 PyResult SolveModel(const PyModel& self, const std::optional<int>& mesh, const std::optional<py::dict>& set,
                     const py::object& data, const std::string& interpolation, const std::string& solver,
                     const std::optional<py::dict>& options, const py::object& guess, const std::string& start,
-                    const py::object& continuation, double time_limit, const py::object& progress,
-                    const py::object& log) {
+                    const py::object& continuation, const std::optional<py::dict>& continuation_options,
+                    double time_limit, const py::object& progress, const py::object& log) {
   RunOptions run;
   if (mesh) {
     if (*mesh < 1) throw py::value_error("mesh: a positive number of intervals, got " + std::to_string(*mesh));
@@ -392,6 +392,12 @@ PyResult SolveModel(const PyModel& self, const std::optional<int>& mesh, const s
   else
     throw py::value_error("start: 'auto', 'guess' or 'direct', not '" + start + "'");
   run.continuation = PhasesFrom(continuation);
+  if (continuation_options)
+    for (const auto& [key, value] : *continuation_options) {
+      std::string why;
+      if (!run.continuation_options.Set(py::str(key), py::float_(py::reinterpret_borrow<py::object>(value)), &why))
+        throw py::value_error("continuation_options: " + why);
+    }
   if (!guess.is_none()) {
     const Problem& problem = self.model->GetProblem();
     if (py::isinstance<PyResult>(guess)) {
@@ -627,7 +633,7 @@ PYBIND11_MODULE(_costate, m) {
       .def("solve", &SolveModel, py::arg("mesh") = py::none(), py::arg("set") = py::none(), py::arg("data") = py::none(),
            py::arg("interpolation") = "linear", py::arg("solver") = "newton", py::arg("options") = py::none(),
            py::arg("guess") = py::none(), py::arg("start") = "auto", py::arg("continuation") = py::none(),
-           py::arg("time_limit") = 0.0, py::arg("progress") = py::none(), py::arg("log") = py::none())
+           py::arg("continuation_options") = py::none(), py::arg("time_limit") = 0.0, py::arg("progress") = py::none(), py::arg("log") = py::none())
       .def("__repr__", [](const PyModel& s) {
         const Problem& p = s.model->GetProblem();
         return "<costate.Model '" + p.Name() + "': " + std::to_string(p.NumStates()) + " states, " +

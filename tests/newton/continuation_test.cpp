@@ -345,3 +345,20 @@ TEST_CASE("continuation input errors are reported before any solve", "[newton]")
     CHECK(z[0] == 5.0);
   }
 }
+
+TEST_CASE("step-control options are set by name and refused with the reason", "[newton]") {
+  costate::ContinuationOptions options;
+  std::string why;
+  CHECK(options.Set("quick_iterations", 8, &why));
+  CHECK(options.quick_iterations == 8);
+  CHECK(options.Set("initial_step", 0.5, &why));
+  CHECK(options.initial_step == 0.5);
+  CHECK_FALSE(options.Set("quick_iterations", 2.5, &why));
+  CHECK(why == "continuation option 'quick_iterations' needs an integer, got 2.5");
+  CHECK_FALSE(options.Set("quick", 3, &why));
+  CHECK(why.rfind("unknown continuation option 'quick' (one of: ", 0) == 0);
+  CHECK_FALSE(options.Set("initial_step", 2.0, &why));  // IsValid: (0, 1]
+  CHECK(why.find("initial_step must be in (0, 1]") != std::string::npos);
+  CHECK(options.initial_step == 0.5);  // unchanged by a refused value
+  CHECK(options.quick_iterations == 8);
+}

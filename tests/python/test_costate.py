@@ -138,6 +138,8 @@ def test_bad_input_is_an_input_error_with_a_suggestion(pendulum):
         pendulum.solve(mesh=0)
     with pytest.raises(ValueError, match=r"set\['m'\]: a number, not 'heavy'"):
         pendulum.solve(set={"m": "heavy"})
+    with pytest.raises(ValueError, match="continuation_options: unknown continuation option 'quick'"):
+        pendulum.solve(continuation_options={"quick": 3})
 
 
 def test_an_exception_in_a_callback_stops_the_solve_and_is_raised(pendulum):

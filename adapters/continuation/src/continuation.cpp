@@ -81,6 +81,35 @@ bool FromString(const std::string& name, ContinuationStatus* status) {
   return false;
 }
 
+bool ContinuationOptions::Set(const std::string& name, double value, std::string* why) {
+  ContinuationOptions changed = *this;
+  const std::map<std::string, double*> reals = {{"initial_step", &changed.initial_step},
+                                                {"min_step", &changed.min_step},
+                                                {"max_step", &changed.max_step},
+                                                {"growth_factor", &changed.growth_factor},
+                                                {"reduction_factor", &changed.reduction_factor}};
+  const std::map<std::string, int*> integers = {{"quick_iterations", &changed.quick_iterations},
+                                                {"max_solves", &changed.max_solves}};
+  if (auto it = reals.find(name); it != reals.end()) {
+    *it->second = value;
+  } else if (auto jt = integers.find(name); jt != integers.end()) {
+    if (value != std::floor(value) || std::abs(value) > 1e9) {
+      *why = "continuation option '" + name + "' needs an integer, got " + FormatDouble(value);
+      return false;
+    }
+    *jt->second = static_cast<int>(value);
+  } else {
+    std::string names;
+    for (const auto& entry : reals) names += (names.empty() ? "" : ", ") + entry.first;
+    for (const auto& entry : integers) names += ", " + entry.first;
+    *why = "unknown continuation option '" + name + "' (one of: " + names + ")";
+    return false;
+  }
+  if (!changed.IsValid(why)) return false;
+  *this = changed;
+  return true;
+}
+
 bool ContinuationOptions::IsValid(std::string* why) const {
   std::ostringstream out;
   if (!(initial_step > 0.0 && initial_step <= 1.0)) {

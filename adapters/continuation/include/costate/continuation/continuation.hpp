@@ -76,6 +76,10 @@ struct ContinuationOptions {
   std::ostream* log = nullptr;
 
   bool IsValid(std::string* why) const;
+  // Sets the step-control option `name` (initial_step, min_step, max_step, growth_factor,
+  // reduction_factor, quick_iterations, max_solves); false with *why for an unknown name, a
+  // non-integer count or a value IsValid refuses (the options are then unchanged).
+  bool Set(const std::string& name, double value, std::string* why);
 };
 
 // What a solve reports back to the driver; backend independent.
