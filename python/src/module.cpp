@@ -406,6 +406,7 @@ PyResult SolveModel(const PyModel& self, const std::optional<int>& mesh, const s
         throw py::value_error("guess: a result of model '" + previous.solution.model_name + "', not of '" +
                               problem.Name() + "'");
       run.guess = previous.solution;
+      run.guess_origin = "previous result";
       // By default a warm start continues from the guess's constants to these (nothing when equal).
       if (continuation.is_none()) {
         std::vector<std::pair<std::string, double>> from, to;

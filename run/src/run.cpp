@@ -276,7 +276,7 @@ void Run::Impl::Setup() {
   initial_constants = disc->Constants();
 
   if (options.guess) {
-    start_used = "file";
+    start_used = options.guess_origin;
     z_start = disc->UnknownsFrom(*options.guess, &guess_notes);
   } else if (options.start == Start::kDirect) {  // Ipopt on a coarser mesh
     bool solved = false;
@@ -488,7 +488,7 @@ RunResult Run::Impl::Finish(bool timed_out) {
   for (const auto& p : continuation.phases) s.continuation_phase_names.push_back(p.name);
   s.continuation_steps = continuation.steps;
   s.total_iterations = iterations;
-  s.start_requested = options.guess ? "file" : ToString(options.start);
+  s.start_requested = options.guess ? options.guess_origin : ToString(options.start);
   s.start_used = start_used;
   s.start_notes = start_notes;
   s.last_solve = last;

@@ -231,6 +231,7 @@ def test_a_warm_start_at_other_constants_continues_from_the_guess(pendulum):
     warm = pendulum.solve(mesh=200, set={"m": 1.5}, guess=light)
     assert warm.converged and relative(warm.objective, cold.objective) <= 1e-9
     assert {step["phase"] for step in warm.summary["continuation"]} == {"from the guess's constants"}
+    assert warm.summary["start"]["requested"] == warm.summary["start"]["used"] == "previous result"
     again = pendulum.solve(mesh=200, set={"m": 1.5}, guess=warm)
     assert again.summary["continuation"] == [] and again.iterations <= 1
 

@@ -70,6 +70,7 @@ struct RunOptions {
   // A previous solution of the same model (any mesh: interpolated), the start instead of the
   // model's guess; its boundary parameters are used when it has them (Solution::rho).
   std::optional<Solution> guess;
+  std::string guess_origin = "file";  // what `guess` is, for the summary's start (requested and used)
 
   std::string solver = "newton";  // a name of ListBackends() (adapters/registry)
   std::vector<std::pair<std::string, std::string>> solver_options;  // SetOption in order

@@ -54,7 +54,7 @@ struct Summary {
   std::vector<ContinuationStep> continuation_steps;   // of the last attempt
   int total_iterations = 0;                           // of every attempt
 
-  std::string start_requested;  // "auto", "guess", "direct" or "file"
+  std::string start_requested;  // "auto", "guess", "direct", or RunOptions::guess_origin ("file", ...)
   std::string start_used;       // "guess", "file", "direct", "guess (least-squares costates)", ...
   std::vector<std::string> start_notes;
 
