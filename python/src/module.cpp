@@ -408,23 +408,15 @@ PyResult SolveModel(const PyModel& self, const std::optional<int>& mesh, const s
       run.guess = previous.solution;
       run.guess_origin = "previous result";
       // By default a warm start continues from the guess's constants to these (nothing when equal).
-      if (continuation.is_none()) {
-        std::vector<std::pair<std::string, double>> from, to;
-        const std::vector<std::string> names = problem.ConstantNames();
-        std::vector<double> values = problem.DefaultConstants();
-        for (const auto& [name, value] : run.constants)
-          if (const int k = problem.FindConstant(name); k >= 0) values[k] = value;
-        for (size_t k = 0; k < names.size(); ++k) {
-          from.push_back({names[k], previous.constants[k]});
-          to.push_back({names[k], values[k]});
-        }
-        run.continuation = ContinuationFromGuess(from, to);
-      }
+      const std::vector<std::string> names = problem.ConstantNames();
+      run.guess_constants.emplace();
+      for (size_t k = 0; k < names.size(); ++k) run.guess_constants->push_back({names[k], previous.constants[k]});
     } else {
       const std::string file = py::str(py::module_::import("os").attr("fspath")(guess));
       std::vector<std::string> notes;
       run.guess = ReadGuess(file, problem, &notes);
-      if (continuation.is_none()) run.continuation = std::vector<ContinuationPhase>();
+      // A solution file is solved at once, as if at this run's constants.
+      run.guess_constants = run.constants;
     }
   }
   if (!(time_limit >= 0)) throw py::value_error("time_limit: seconds >= 0");

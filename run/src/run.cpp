@@ -194,6 +194,7 @@ std::vector<ContinuationPhase> ContinuationFromGuess(const std::vector<std::pair
   ContinuationPhase phase;
   phase.name = "from the guess's constants";
   phase.initial_step = 1.0;
+  phase.min_step = 1.0 / 16;
   for (const auto& [name, end] : to) {
     const auto it = std::find_if(from.begin(), from.end(), [&](const auto& c) { return c.first == name; });
     if (it == from.end() || it->second == end) continue;
@@ -219,7 +220,8 @@ struct Run::Impl {
   std::unique_ptr<Discretisation> disc;
   std::vector<double> z_start;
   std::vector<double> initial_constants;
-  std::vector<ContinuationPhase> phases;
+  std::vector<ContinuationPhase> phases;        // of the first attempt (from the guess, if any)
+  std::vector<ContinuationPhase> model_phases;  // of the attempts from the model's guess
   std::string start_used;
   std::vector<std::string> guess_notes;   // how the start was made, written to the log when the solve starts
   std::vector<std::string> direct_notes;  // of the direct start, also in the summary's start notes
@@ -242,6 +244,7 @@ struct Run::Impl {
   void Setup();
   void SolveOnce(std::vector<double>* zs);
   void Attempt(std::vector<double>* zz, const std::vector<ContinuationPhase>& attempt_phases);
+  void FromModelGuess();
   void FallBacks();
   RunResult Finish(bool timed_out);
   void Note(const std::string& line) const {
@@ -289,7 +292,13 @@ void Run::Impl::Setup() {
   }
   MassMatrixCheck mass = disc->CheckMassMatrix(z_start.data());
   if (!mass.ok) throw InputError(mass.message);
-  phases = options.continuation ? *options.continuation : ModelContinuation(model);
+  model_phases = options.continuation ? *options.continuation : ModelContinuation(model);
+  phases = model_phases;
+  if (options.guess && options.guess_constants && !options.continuation) {
+    std::vector<std::pair<std::string, double>> to;
+    for (int k = 0; k < problem.NumConstants(); ++k) to.push_back({problem.Constants()[k].name, disc->Constants()[k]});
+    phases = ContinuationFromGuess(*options.guess_constants, to);
+  }
   std::string why;
   if (!options.continuation_options.IsValid(&why)) throw InputError("continuation options: " + why);
   setup_seconds = model.LoadSeconds() + SecondsSince(start);
@@ -343,6 +352,19 @@ void Run::Impl::Attempt(std::vector<double>* zz, const std::vector<ContinuationP
   iterations += continuation.total_iterations;
 }
 
+// Start::kAuto with a guess (a warm start): when the solve from it fails, the model's own start with
+// its continuation (and then the fall-backs below).
+void Run::Impl::FromModelGuess() {
+  start_notes.push_back("the solve from the " + options.guess_origin + " failed (" + ToString(last.status) + " after " +
+                        std::to_string(iterations - attempt_start) + " iterations: " + message + ")");
+  Note("start: " + start_notes.back() + "; the model's guess");
+  attempt_start = iterations;
+  disc->SetConstants(initial_constants);
+  z = disc->InitialGuess();
+  Attempt(&z, model_phases);
+  if (converged) start_used = "guess";
+}
+
 // Start::kAuto (method.md section 3, "Starts"): when the solve from the model's guess fails, the
 // model's guess with least-squares costates, then both starts under the other globalisations of
 // the Newton (Deuflhard's strict monotonicity test everywhere; a first damping of 0.01), then with
@@ -382,7 +404,7 @@ void Run::Impl::FallBacks() {
       tried = "the solve with least-squares costates";
       estimated = true;
       z = std::move(z_estimated);
-      Attempt(&z, phases);
+      Attempt(&z, model_phases);
       estimated_started = iterations > attempt_start;
       if (converged) start_used = label(true, "");
     } else if (log) {
@@ -406,7 +428,7 @@ void Run::Impl::FallBacks() {
         std::string why;
         if (!backend->SetOption(option, value, &why)) continue;
         z = model_start(with_estimate);
-        Attempt(&z, phases);
+        Attempt(&z, model_phases);
         restore();
         if (converged) start_used = label(with_estimate, what);
       }
@@ -419,7 +441,7 @@ void Run::Impl::FallBacks() {
     std::vector<ContinuationPhase> regularised = {
         {"regularised controls", {{symbolic::kControlRegularisation, 1.0, 1e-6, Blend::kGeometric}}},
         {"regularisation off", {{symbolic::kControlRegularisation, 1e-6, 0.0, Blend::kLinear}}, 1.0}};
-    regularised.insert(regularised.end(), phases.begin(), phases.end());
+    regularised.insert(regularised.end(), model_phases.begin(), model_phases.end());
     Attempt(&z, regularised);
     if (converged) start_used = label(estimated, "regularised controls");
   }
@@ -433,7 +455,7 @@ void Run::Impl::FallBacks() {
     start_notes.insert(start_notes.end(), notes.begin(), notes.end());
     if (have_direct) {
       start_used = "direct";
-      Attempt(&z, phases);
+      Attempt(&z, model_phases);
     } else {
       z = z_first;  // no direct start: the first attempt's last iterate is the result
     }
@@ -532,7 +554,8 @@ RunResult Run::Solve() {
   Watchdog watchdog(r.options.interrupt, r.options.time_limit, &r.stop);
   r.z = r.z_start;
   r.Attempt(&r.z, r.phases);
-  if (!r.converged && r.options.start == Start::kAuto && !r.options.guess && !r.stop) r.FallBacks();
+  if (!r.converged && r.options.start == Start::kAuto && r.options.guess && !r.stop) r.FromModelGuess();
+  if (!r.converged && r.options.start == Start::kAuto && !r.stop) r.FallBacks();
   watchdog.Disarm();
   r.disc->SetInterruptFlag(nullptr);  // the results evaluate the last iterate
   r.timings.solve = SecondsSince(solve_start);

@@ -168,3 +168,31 @@ TEST_CASE("a warm start continues from the guess's constants to the run's", "[ru
   CHECK(warm.summary.continuation_phase_names == std::vector<std::string>{"from the guess's constants"});
   CHECK(std::abs(warm.summary.objective.total - cold.summary.objective.total) <= 1e-9 * std::abs(cold.summary.objective.total));
 }
+
+TEST_CASE("a warm start that fails falls back to the model's own start under --start auto only", "[run]") {
+  const costate::Model model = Example("pendulum_theta");
+  costate::RunOptions options;
+  options.intervals = 100;
+  const costate::RunResult good = costate::Solve(model, options);
+  REQUIRE(good.summary.Converged());
+  // A guess far from any solution: omega and its costate at 1000 (the control equations cannot be
+  // solved at the first trial point).
+  costate::Solution bad = good.solution;
+  const int n = bad.NumStates();
+  for (int k = 0; k <= bad.Intervals(); ++k) {
+    bad.y[k * 2 * n + 1] = 1000.0 * bad.y[k * 2 * n + 1] + 1000.0;
+    bad.y[k * 2 * n + n + 1] = 1000.0;
+  }
+  options.guess = bad;
+  const costate::RunResult fell_back = costate::Solve(model, options);
+  REQUIRE(fell_back.summary.Converged());
+  CHECK(fell_back.summary.start_requested == "file");
+  CHECK(fell_back.summary.start_used == "guess");
+  REQUIRE(!fell_back.summary.start_notes.empty());
+  CHECK(fell_back.summary.start_notes[0].rfind("the solve from the file failed (", 0) == 0);
+  CHECK(fell_back.summary.objective.total == Approx(good.summary.objective.total).epsilon(1e-12));
+  options.start = costate::Start::kGuess;
+  const costate::RunResult pinned = costate::Solve(model, options);
+  CHECK_FALSE(pinned.summary.Converged());
+  CHECK(pinned.summary.start_used == "file");
+}

@@ -199,6 +199,10 @@ ContinuationSummary RunContinuation(const ContinuationOptions& options, const st
       return finish(ContinuationStatus::kInvalidInput, "phase '" + phase.name + "': initial_step must be in [0, 1], got " +
                                                            FormatDouble(phase.initial_step));
     }
+    if (!(phase.min_step >= 0.0 && phase.min_step <= 1.0)) {
+      return finish(ContinuationStatus::kInvalidInput, "phase '" + phase.name + "': min_step must be in [0, 1], got " +
+                                                           FormatDouble(phase.min_step));
+    }
     for (const ContinuationParameter& p : phase.parameters) {
       const std::string where = "phase '" + phase.name + "', parameter '" + p.name + "'";
       if (p.name.empty()) return finish(ContinuationStatus::kInvalidInput, "phase '" + phase.name + "': a parameter has no name");
@@ -355,12 +359,13 @@ ContinuationSummary RunContinuation(const ContinuationOptions& options, const st
       }
       summary.phases.back().rejected_steps++;
       step = actual_step * options.reduction_factor;
-      if (step < options.min_step) {
+      const double min_step = phase.min_step > 0.0 ? phase.min_step : options.min_step;
+      if (step < min_step) {
         restore_parameters();
         *z = z_accepted;
         return finish(ContinuationStatus::kStepTooSmall,
                       "phase '" + phase.name + "' stopped at s = " + FormatDouble(s) + " (step " +
-                          FormatDouble(step) + " below min_step " + FormatDouble(options.min_step) +
+                          FormatDouble(step) + " below min_step " + FormatDouble(min_step) +
                           "); last solve: " + summary.steps.back().message);
       }
     }

@@ -53,7 +53,8 @@ std::map<std::string, DataTable> LoadDataTables(const Model& model, const std::v
 // Where the first solve starts (method.md section 3, "Starts").
 enum class Start {
   kAuto,    // the model's guess; when that fails, the fall-backs (least-squares costates, the other
-            // Newton globalisations, regularised controls, the direct transcription)
+            // Newton globalisations, regularised controls, the direct transcription). With a
+            // RunOptions::guess: that guess first, then the model's guess and its fall-backs
   kGuess,   // the model's guess only
   kDirect,  // Ipopt's direct transcription on a coarser mesh
 };
@@ -71,6 +72,9 @@ struct RunOptions {
   // model's guess; its boundary parameters are used when it has them (Solution::rho).
   std::optional<Solution> guess;
   std::string guess_origin = "file";  // what `guess` is, for the summary's start (requested and used)
+  // The constants `guess` was solved at (by name). With `continuation` nullopt the run then
+  // continues from them to its own (ContinuationFromGuess) instead of the model file's phases.
+  std::optional<std::vector<std::pair<std::string, double>>> guess_constants;
 
   std::string solver = "newton";  // a name of ListBackends() (adapters/registry)
   std::vector<std::pair<std::string, std::string>> solver_options;  // SetOption in order
@@ -131,8 +135,9 @@ std::vector<ContinuationPhase> ModelContinuation(const Model& model);
 // The continuation of a warm start: from a solution at the constants `from` to a run at `to` (both
 // by name), one phase "from the guess's constants" blending each constant that differs (linearly;
 // geometrically when positive and changed by more than a factor 10), its first step the whole way
-// (halved by the step control when that fails). Empty when no constant differs: the guess is then
-// solved at once.
+// (halved by the step control when that fails, down to 1/16: a warm start that needs smaller steps
+// costs more than the model's own start, which Start::kAuto then takes). Empty when no constant
+// differs: the guess is then solved at once.
 std::vector<ContinuationPhase> ContinuationFromGuess(const std::vector<std::pair<std::string, double>>& from,
                                                      const std::vector<std::pair<std::string, double>>& to);
 

@@ -55,6 +55,8 @@ struct ContinuationPhase {
   // difficulty does not grow with its step (a sharpening of barriers, each solve paying the same
   // damped start) is cheapest in one step, falling back to halving when that fails.
   double initial_step = 0.0;
+  // Smallest step of this phase before it stops with kStepTooSmall; 0 takes ContinuationOptions::min_step.
+  double min_step = 0.0;
 };
 
 struct ContinuationOptions {
