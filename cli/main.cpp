@@ -31,7 +31,8 @@ solve options:
   --data DIR               every data function of the model whose NAME.csv is in DIR (the folder
                            costate track export writes); a later --data wins
   --interpolation KIND     linear (default) or spline, for --data tables
-  --guess FILE             start from an earlier solution.csv (any mesh)
+  --guess FILE             start from an earlier solution.csv (any mesh); under --start auto a solve
+                           from it that fails goes on from the model's guess as below
   --start auto|guess|direct
                            where the solve starts: auto (default) from the model's guess and, when that
                            solve fails, again from it with least-squares costates, other Newton

@@ -227,8 +227,9 @@ DataTable TableFrom(const std::string& name, const py::handle& value, const std:
   return DataTable(std::move(z), std::move(v), options, "data['" + name + "']");
 }
 
-// data: a folder, a Track (anything with a `tables()` method giving {name: (z, values)}), a dict
-// {name: file | (z, values) | array (n, 2)}, or a list of those (a later one wins).
+// data: a folder of NAME.csv files, a Track or SpeedProfile (anything with a `tables()` method giving
+// {name: (z, values)}), a dict {name: file | (z, values) | array (n, 2)}, or a list of those: a later
+// table wins over an earlier one, and every table given so wins over a folder's files.
 void AddData(const py::handle& data, const std::string& interpolation, RunOptions* options) {
   if (data.is_none()) return;
   if (py::isinstance<py::list>(data)) {
