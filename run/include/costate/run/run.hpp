@@ -11,7 +11,7 @@
 //   options.progress = &std::cout;                    // a line per continuation step and start
 //   costate::RunResult result = costate::Solve(model, options);
 //   if (result.summary.Converged())
-//     std::cout << result.summary.objective.total << " " << result.solution.costates[0][0] << "\n";
+//     std::cout << result.summary.objective.total << " " << result.solution.Costate(0, 0) << "\n";
 //   costate::WriteResults(result, "out/pendulum");    // output.hpp: the files of costate solve
 //
 // Run never throws for a solver outcome (the Summary's status says what happened, the Solution
