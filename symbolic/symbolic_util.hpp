@@ -13,9 +13,6 @@ std::string DidYouMean(const std::string& word, const std::vector<std::string>& 
 // "[function(file:line)]" suffix; keep the part a model author can use.
 std::string CleanGinacMessage(const std::string& what);
 
-// FNV-1a, 64 bit, as 16 hex digits: a cache key, not a cryptographic hash.
-std::string HashHex(const std::string& bytes);
-
 std::string ReadFileOrThrow(const std::string& path);
 
 // Compiler flags the generated plugins get beyond the optimisation: those of a sanitizer build

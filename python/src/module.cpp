@@ -45,6 +45,8 @@ py::array_t<double> ToArray(const std::vector<double>& values) {
   return array;
 }
 
+std::string FsPath(const py::handle& path) { return py::str(py::module_::import("os").attr("fspath")(path)); }
+
 std::vector<double> ToVector(const py::handle& object, const std::string& what) {
   py::array_t<double, py::array::c_style | py::array::forcecast> array;
   try {
@@ -139,7 +141,7 @@ PyModel LoadModel(const std::function<Model()>& load) {
 
 // "model.yaml" or a path-like object: a file; a string with a newline: the model's text.
 PyModel ModelFrom(const py::object& source, const std::optional<std::string>& cache) {
-  const std::string text = py::str(py::module_::import("os").attr("fspath")(source));
+  const std::string text = FsPath(source);
   const symbolic::BuildOptions options = BuildOptionsFrom(cache);
   if (py::isinstance<py::str>(source) && text.find('\n') != std::string::npos)
     return LoadModel([&] { return Model::FromText(text, "<string>", fs::current_path().string(), options); });
@@ -204,7 +206,7 @@ DataTable TableFrom(const std::string& name, const py::handle& value, const std:
   DataTableOptions options;
   options.interpolation = InterpolationFromString(interpolation);
   if (py::isinstance<py::str>(value) || py::hasattr(value, "__fspath__")) {
-    const std::string file = py::str(py::module_::import("os").attr("fspath")(value));
+    const std::string file = FsPath(value);
     if (!fs::exists(file)) throw InputError("data file " + file + " for data function '" + name + "' does not exist");
     return DataTable::FromCsv(file, options);
   }
@@ -237,7 +239,7 @@ void AddData(const py::handle& data, const std::string& interpolation, RunOption
     return;
   }
   if (py::isinstance<py::str>(data) || py::hasattr(data, "__fspath__")) {
-    options->data.push_back({"", py::str(py::module_::import("os").attr("fspath")(data))});
+    options->data.push_back({"", FsPath(data)});
     return;
   }
   if (AddTrackTables(data, &options->tables)) return;
@@ -413,7 +415,7 @@ PyResult SolveModel(const PyModel& self, const std::optional<int>& mesh, const s
       run.guess_constants.emplace();
       for (size_t k = 0; k < names.size(); ++k) run.guess_constants->push_back({names[k], previous.constants[k]});
     } else {
-      const std::string file = py::str(py::module_::import("os").attr("fspath")(guess));
+      const std::string file = FsPath(guess);
       std::vector<std::string> notes;
       run.guess = ReadGuess(file, problem, &notes);
       // A solution file is solved at once, as if at this run's constants.
@@ -662,7 +664,7 @@ PYBIND11_MODULE(_costate, m) {
       })
       .def_property_readonly("summary", [](const PyResult& r) { return ParseJson(r.summary_json); })
       .def("save", [](const PyResult& r, const py::object& folder, bool force) {
-             SaveResult(r, py::str(py::module_::import("os").attr("fspath")(folder)), force);
+             SaveResult(r, FsPath(folder), force);
            }, py::arg("folder"), py::arg("force") = false)
       .def("verify", &Verify, py::arg("method") = "shooting")
       .def("__repr__", [](const PyResult& r) {
@@ -673,7 +675,7 @@ PYBIND11_MODULE(_costate, m) {
 
   m.def("load", [](const py::object& folder, const std::optional<std::string>& model, const std::optional<std::string>& cache,
                    const py::object& data, const std::string& interpolation) {
-          return LoadResult(py::str(py::module_::import("os").attr("fspath")(folder)), model, cache, data, interpolation);
+          return LoadResult(FsPath(folder), model, cache, data, interpolation);
         }, py::arg("folder"), py::arg("model") = py::none(), py::arg("cache") = py::none(), py::arg("data") = py::none(),
         py::arg("interpolation") = "linear");
   m.def("solvers", &Solvers);

@@ -24,6 +24,8 @@ namespace py = pybind11;
 std::mutex& BuildMutex();
 
 py::array_t<double> ToArray(const std::vector<double>& values);
+// os.fspath(path): a str or path-like object as a file name.
+std::string FsPath(const py::handle& path);
 // A 1-D float array (any sequence of numbers); ValueError naming `what` otherwise.
 std::vector<double> ToVector(const py::handle& object, const std::string& what);
 

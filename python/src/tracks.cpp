@@ -18,12 +18,9 @@ namespace {
 
 struct PyTrack {
   std::shared_ptr<const Road> road;
-  double step = 1.0;  // of the data tables (RoadTableOptions::step)
-  std::map<std::string, DataTable> Tables() const {
-    RoadTableOptions options;
-    options.step = step;
-    return road->ToDataTables(options);
-  }
+  // The road's data tables (kappa, wL, wR) at the track's step (RoadTableOptions::step), made once.
+  std::shared_ptr<const std::map<std::string, DataTable>> tables;
+  const std::map<std::string, DataTable>& Tables() const { return *tables; }
 };
 
 struct PySpeedProfile {
@@ -58,11 +55,11 @@ PyTrack Load(const std::string& spec, const py::kwargs& fit) {
   }
   if (!(step > 0)) throw py::value_error("Track: step must be positive");
   PyTrack track;
-  {
-    py::gil_scoped_release release;
-    track.road = std::make_shared<const Road>(LoadRoad(spec, options));
-  }
-  track.step = step;
+  py::gil_scoped_release release;
+  track.road = std::make_shared<const Road>(LoadRoad(spec, options));
+  RoadTableOptions table_options;
+  table_options.step = step;
+  track.tables = std::make_shared<const std::map<std::string, DataTable>>(track.road->ToDataTables(table_options));
   return track;
 }
 
@@ -141,7 +138,7 @@ void BindTracks(py::module_& m) {
             limits.Check("Track.qss");
             if (!start && !t.road->Closed())
               throw py::value_error("Track.qss: the road is open, so the lap needs its start speed (start=V)");
-            const DataTable kappa = t.Tables().at("kappa");
+            const DataTable& kappa = t.Tables().at("kappa");
             return PySpeedProfile{QuasiSteadySpeed(kappa.Z(), kappa.Values(), limits)};
           },
           py::arg("grip"), py::arg("power") = std::numeric_limits<double>::infinity(), py::arg("drag") = 0.0,

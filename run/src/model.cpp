@@ -33,11 +33,7 @@ Model Model::FromFile(const std::string& path, const symbolic::BuildOptions& opt
 Model Model::FromText(const std::string& text, const std::string& name, const std::string& data_directory,
                       const symbolic::BuildOptions& options) {
   // The text's own hash names the copy, so the same text reuses one file (and its cached plugin).
-  std::uint64_t h = 1469598103934665603ull;  // FNV-1a
-  for (unsigned char ch : text) h = (h ^ ch) * 1099511628211ull;
-  char hex[17];
-  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
-  const fs::path copy = fs::path(symbolic::CacheDirectory(options)) / "texts" / (std::string(hex) + ".yaml");
+  const fs::path copy = fs::path(symbolic::CacheDirectory(options)) / "texts" / (symbolic::HashHex(text) + ".yaml");
   std::error_code ec;
   fs::create_directories(copy.parent_path(), ec);
   WriteFileAtomically(copy.string(), text);

@@ -48,6 +48,8 @@ extern const char* const kGeneratorVersion;
 
 // Content hash (hex, 16 digits) of a model file's bytes and the generator version.
 std::string ModelHash(const std::string& model_path);
+// FNV-1a, 64 bit, as 16 hex digits: a cache key, not a cryptographic hash.
+std::string HashHex(const std::string& bytes);
 
 struct GenerateOptions {
   // Largest number of output entries emitted into one generated function before it is split into
