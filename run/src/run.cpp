@@ -242,6 +242,7 @@ struct Run::Impl {
   std::ostream* progress = nullptr;
 
   void Setup();
+  std::vector<double> ModelGuess(bool with_estimate, EvalStatus* estimate_status = nullptr);
   void SolveOnce(std::vector<double>* zs);
   void Attempt(std::vector<double>* zz, const std::vector<ContinuationPhase>& attempt_phases);
   void FromModelGuess();
@@ -277,6 +278,7 @@ void Run::Impl::Setup() {
   disc = std::make_unique<Discretisation>(problem, mesh, std::move(tables));
   for (const auto& [name, value] : options.constants) disc->SetConstant(name, value);
   initial_constants = disc->Constants();
+  model_phases = options.continuation ? *options.continuation : ModelContinuation(model);
 
   if (options.guess) {
     start_used = options.guess_origin;
@@ -288,11 +290,10 @@ void Run::Impl::Setup() {
     start_used = solved ? "direct" : "guess";
   } else {
     start_used = "guess";
-    z_start = disc->InitialGuess();
+    z_start = ModelGuess(false);
   }
   MassMatrixCheck mass = disc->CheckMassMatrix(z_start.data());
   if (!mass.ok) throw InputError(mass.message);
-  model_phases = options.continuation ? *options.continuation : ModelContinuation(model);
   phases = model_phases;
   if (options.guess && options.guess_constants && !options.continuation) {
     std::vector<std::pair<std::string, double>> to;
@@ -302,6 +303,22 @@ void Run::Impl::Setup() {
   std::string why;
   if (!options.continuation_options.IsValid(&why)) throw InputError("continuation options: " + why);
   setup_seconds = model.LoadSeconds() + SecondsSince(start);
+}
+
+// The model's guess (and, with_estimate, its least-squares costates) at the constants of the first
+// problem its continuation solves: a guess may use a continued constant (a target blended from
+// near the start), and evaluated at the final value it would not be near that first problem.
+std::vector<double> Run::Impl::ModelGuess(bool with_estimate, EvalStatus* estimate_status) {
+  if (!model_phases.empty())
+    for (const ContinuationParameter& p : model_phases.front().parameters)
+      if (disc->GetProblem().FindConstant(p.name) >= 0) disc->SetConstant(p.name, p.ValueAt(0.0));
+  std::vector<double> zs = disc->InitialGuess();
+  if (with_estimate) {
+    const EvalStatus st = disc->EstimateCostates(&zs);
+    if (estimate_status) *estimate_status = st;
+  }
+  disc->SetConstants(initial_constants);
+  return zs;
 }
 
 void Run::Impl::SolveOnce(std::vector<double>* zs) {
@@ -360,7 +377,7 @@ void Run::Impl::FromModelGuess() {
   Note("start: " + start_notes.back() + "; the model's guess");
   attempt_start = iterations;
   disc->SetConstants(initial_constants);
-  z = disc->InitialGuess();
+  z = ModelGuess(false);
   Attempt(&z, model_phases);
   if (converged) start_used = "guess";
 }
@@ -386,19 +403,15 @@ void Run::Impl::FallBacks() {
   // The later attempts try each start that got past its first iterate.
   const bool first_started = iterations > 0;
   bool estimated = false, estimated_started = false;
-  auto model_start = [&](bool with_estimate) {
-    std::vector<double> zs = disc->InitialGuess();
-    if (with_estimate) disc->EstimateCostates(&zs);
-    return zs;
-  };
+  auto model_start = [&](bool with_estimate) { return ModelGuess(with_estimate); };
   auto label = [&](bool with_estimate, const std::string& what) {
     const std::string estimate = with_estimate ? "least-squares costates" : "";
     return "guess (" + estimate + (!estimate.empty() && !what.empty() ? ", " : "") + what + ")";
   };
   const bool newton = std::string(backend->Name()) == "newton";
   if (disc->GetProblem().NumControls() > 0) {
-    std::vector<double> z_estimated = disc->InitialGuess();
-    const EvalStatus st = disc->EstimateCostates(&z_estimated);
+    EvalStatus st;
+    std::vector<double> z_estimated = ModelGuess(true, &st);
     if (st.ok()) {
       record_failure(tried, "the model's guess again with least-squares costates");
       tried = "the solve with least-squares costates";

@@ -196,3 +196,43 @@ TEST_CASE("a warm start that fails falls back to the model's own start under --s
   CHECK_FALSE(pinned.summary.Converged());
   CHECK(pinned.summary.start_used == "file");
 }
+
+TEST_CASE("the model's guess is evaluated at the constants of the first problem its continuation solves", "[run]") {
+  // The guess x = target t solves the first problem (target = 0: x = 0 with zero costates) exactly,
+  // so that solve needs at most one iteration; at the final target (x = t, zero costates) the x^4
+  // term needs several.
+  costate::symbolic::BuildOptions build;
+  build.cache_dir = COSTATE_TEST_CACHE_DIR;
+  const costate::Model model = costate::Model::FromText(R"(name: reach_guess
+independent: t
+domain: [0, 1]
+constants: {target: 2}
+states: [x]
+controls: [u]
+dynamics:
+  ode: {x: u}
+cost: {lagrange: u^2/2 + x^4}
+boundary:
+  initial: {x: 0}
+  final: {x: target}
+guess:
+  states: {x: target*t}
+mesh: {intervals: 50}
+continuation:
+  - name: reach
+    blend: {target: [0, 2]}
+)",
+                                                        "reach_guess.yaml", ".", build);
+  const costate::RunResult reached = costate::Solve(model, {});
+  REQUIRE(reached.summary.Converged());
+  REQUIRE(!reached.summary.continuation_steps.empty());
+  CHECK(reached.summary.continuation_steps[0].s == 0.0);
+  CHECK(reached.summary.continuation_steps[0].iterations <= 1);
+  // Without the continuation the same guess is evaluated at target = 2 and is not the solution.
+  costate::RunOptions direct;
+  direct.continuation = std::vector<costate::ContinuationPhase>{};
+  const costate::RunResult at_once = costate::Solve(model, direct);
+  REQUIRE(at_once.summary.Converged());
+  CHECK(at_once.summary.total_iterations >= 3);
+  CHECK(at_once.summary.objective.total == Approx(reached.summary.objective.total).epsilon(1e-10));
+}
