@@ -40,6 +40,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(GINAC REQUIRED IMPORTED_TARGET ginac)
 find_package(yaml-cpp REQUIRED)
 find_package(SuiteSparseKLU REQUIRED)   # cmake/FindSuiteSparseKLU.cmake: SuiteSparse 5.12 ships no config
+find_package(SuiteSparseSPQR REQUIRED)  # cmake/FindSuiteSparseSPQR.cmake, likewise
 find_package(Threads REQUIRED)
 
 add_subdirectory(plugin)

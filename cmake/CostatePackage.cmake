@@ -47,5 +47,6 @@ function(costate_install_package)
                                    COMPATIBILITY SameMinorVersion)
   install(FILES ${CMAKE_CURRENT_BINARY_DIR}/costateConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/costateConfigVersion.cmake
                 ${PROJECT_SOURCE_DIR}/cmake/CostateModel.cmake ${PROJECT_SOURCE_DIR}/cmake/FindSuiteSparseKLU.cmake
+                ${PROJECT_SOURCE_DIR}/cmake/FindSuiteSparseSPQR.cmake
           DESTINATION ${config_dir})
 endfunction()

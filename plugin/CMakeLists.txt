@@ -21,7 +21,8 @@ add_library(costate_plugin
   src/solution.cpp)
 add_library(costate::plugin ALIAS costate_plugin)
 target_include_directories(costate_plugin PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_link_libraries(costate_plugin PUBLIC costate::abi ${CMAKE_DL_LIBS} PRIVATE Eigen3::Eigen)
+# The least-squares costates (Discretisation::EstimateCostates) are a sparse QR: SuiteSparseQR.
+target_link_libraries(costate_plugin PUBLIC costate::abi ${CMAKE_DL_LIBS} PRIVATE Eigen3::Eigen SuiteSparseSPQR::SPQR)
 # The intervals of a residual or Jacobian are evaluated in parallel (Discretisation::ForEachInterval);
 # OMP_NUM_THREADS=1 makes it serial. Without OpenMP the loop is serial and nothing else changes.
 find_package(OpenMP COMPONENTS CXX)

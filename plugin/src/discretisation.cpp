@@ -2,7 +2,7 @@
 
 #include <Eigen/Dense>
 #include <Eigen/Sparse>
-#include <Eigen/SparseQR>
+#include <Eigen/SPQRSupport>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -1164,7 +1164,9 @@ EvalStatus Discretisation::EstimateCostates(std::vector<double>* z) {
   Eigen::SparseMatrix<double> a(rows + cols, cols);
   a.setFromTriplets(entries.begin(), entries.end());
   a.makeCompressed();
-  Eigen::SparseQR<Eigen::SparseMatrix<double>, Eigen::COLAMDOrdering<int>> qr(a);
+  // SuiteSparseQR: Eigen's own SparseQR took minutes and hundreds of MB on a 1000-interval lap.
+  Eigen::SPQR<Eigen::SparseMatrix<double>> qr;
+  qr.compute(a);
   if (qr.info() != Eigen::Success) return EvalFailure(COSTATE_NONFINITE, "the least-squares costates: the QR factorisation failed");
   const Eigen::VectorXd step = qr.solve(rhs);
   if (qr.info() != Eigen::Success || !step.allFinite())
