@@ -123,15 +123,12 @@ mesh: {intervals: 500}   # U-curve
 # The continuation of docs/method.md section 8: loose, smooth penalties (tolerances 0.1, the exterior   # open lap
 # penalties' bends 2 tolerances wide instead of 1/20) and soft rate barriers (epsilon 0.1: with 1e-2 a   # open lap
 # costate crossing zero flips a rate between its bounds at one node and Newton creeps) while the lap   # open lap
-# leaves the centre line; then the tracking term goes and tolerances and bends sharpen together, and   # open lap
-# the rate barriers in one step where it passes (ring, 1000 intervals: 277 Newton iterations, 492   # open lap
-# with the default bends; the rates sharpened with the rest, 247, but that stalls on Sakhir).   # open lap
+# leaves the centre line; then the tracking term goes and tolerances, bends and rate barriers sharpen   # open lap
+# together (1000 intervals: the ring in 247 Newton iterations, the nine tumftm circuits in 224 to 321;   # open lap
+# with the rates sharpened in a phase of their own after the rest, 275 and 289 to 968).   # open lap
 continuation:   # open lap
   - name: leave the centre line   # open lap
     step: 0.5   # open lap
     blend: {w_time: [0, 1], w_track: [1e-2, 1e-6], adherence_front_tolerance: [0.1, 0.1], adherence_rear_tolerance: [0.1, 0.1], road_tolerance: [0.1, 0.1], jdelta_epsilon: [0.1, 0.1], jF_epsilon: [0.1, 0.1], adherence_front_smoothing: [2, 2], adherence_rear_smoothing: [2, 2], wheelie_smoothing: [2, 2], stoppie_smoothing: [2, 2], engine_smoothing: [2, 2], steering_smoothing: [2, 2], lean_smoothing: [2, 2], road_smoothing: [2, 2]}   # open lap
   - name: sharpen the penalties   # open lap
-    blend: {w_track: [1e-6, 0], adherence_front_tolerance: [0.1, 1e-2], adherence_rear_tolerance: [0.1, 1e-2], road_tolerance: [0.1, 0.01], adherence_front_smoothing: [2, 0.05], adherence_rear_smoothing: [2, 0.05], wheelie_smoothing: [2, 0.05], stoppie_smoothing: [2, 0.05], engine_smoothing: [2, 0.05], steering_smoothing: [2, 0.05], lean_smoothing: [2, 0.05], road_smoothing: [2, 0.05]}   # open lap
-  - name: sharpen the rates   # open lap
-    step: 1   # open lap
-    blend: {jdelta_epsilon: [0.1, 1e-3], jF_epsilon: [0.1, 1e-3]}   # open lap
+    blend: {w_track: [1e-6, 0], adherence_front_tolerance: [0.1, 1e-2], adherence_rear_tolerance: [0.1, 1e-2], road_tolerance: [0.1, 0.01], adherence_front_smoothing: [2, 0.05], adherence_rear_smoothing: [2, 0.05], wheelie_smoothing: [2, 0.05], stoppie_smoothing: [2, 0.05], engine_smoothing: [2, 0.05], steering_smoothing: [2, 0.05], lean_smoothing: [2, 0.05], road_smoothing: [2, 0.05], jdelta_epsilon: [0.1, 1e-3], jF_epsilon: [0.1, 1e-3]}   # open lap

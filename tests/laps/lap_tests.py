@@ -7,10 +7,11 @@
   lap_tests.py qss      WORK MODEL [--mesh N] [--budget K]
                                                   solve from the model's own start (in at most K Newton iterations),
                                                   then qss_check.py (1 %)
-  lap_tests.py circuits WORK MODEL --tracks DIR [--mesh N] [--budget K]
+  lap_tests.py circuits WORK MODEL --tracks DIR [--mesh N] [--budget K] [--periodic-from-open]
                                                   the open lap and the periodic lap (MODEL_cyclic) of every
-                                                  centre-line CSV in DIR, from the model's own start, each in at most
-                                                  K iterations; exit 77 (skipped) when DIR is absent
+                                                  centre-line CSV in DIR, from the model's own start (the periodic
+                                                  lap of a vehicle: from its open lap, --periodic-from-open), each
+                                                  in at most K iterations; exit 77 (skipped) when DIR is absent
   lap_tests.py ordering WORK MODEL [--mesh N]      more grip / more power never slower, heavier / more drag never faster
   lap_tests.py sensitivity WORK MODEL [--mesh N]   summary.json's dJ/dc against central differences (1e-3)
   lap_tests.py direct   WORK MODEL [--mesh N]      costate verify --direct (Ipopt on the solve's mesh) passes
@@ -75,7 +76,8 @@ class Lap:
         return self.tables()
 
     def data(self, model=None):
-        return ['--data', self.tables(model)]
+        interpolation = getattr(self.args, 'interpolation', None)
+        return ['--data', self.tables(model)] + (['--interpolation', interpolation] if interpolation else [])
 
     def verify_direct(self, out, quiet=False):
         """costate verify --direct of the solve in OUT (Ipopt on its mesh): (exit code, output, wall time)."""
@@ -191,7 +193,9 @@ def cmd_ordering(args):
 
 
 def cmd_circuits(args):
-    """Every circuit of --tracks with the same model files and nothing set per track but its data and L."""
+    """Every circuit of --tracks with the same model files and nothing set per track but its data and
+    L: the open lap from the model's own start, then the periodic lap (MODEL_cyclic) from its own start
+    or, with --periodic-from-open, from the open lap as cmd_vehicle does."""
     if not args.tracks or not os.path.isdir(args.tracks):
         print('skipped: no track folder %s (../shared is not part of a clone)' % args.tracks)
         return 77
@@ -206,17 +210,30 @@ def cmd_circuits(args):
             failures.append(name + ' (export)')
             continue
         lap = Lap(args, road)
-        for model in (args.model, args.model + '_cyclic'):
-            out = os.path.join(road, model)
-            s = lap.solve(out, ['--set', 'L=' + length], model=model, may_fail=True)
+        root = os.path.join(road, args.model.replace('/', '_'))
+        track = ['--set', 'L=' + length]
+        open_lap = lap.solve(os.path.join(root, 'open'), track, may_fail=True)
+        for kind in ('open', 'periodic'):
+            model = args.model if kind == 'open' else args.model + '_cyclic'
+            t0 = time.time()
+            if kind == 'open':
+                s = open_lap
+            elif args.periodic_from_open:  # its iterations include the restart's
+                s, restarted = periodic_from_open(lap, root, open_lap, track, may_fail=True) if open_lap else (None, None)
+                if s is not None:
+                    s['total_iterations'] += restarted['total_iterations']
+            else:
+                s = lap.solve(os.path.join(root, kind), track, model=model, may_fail=True)
             if s is None:
-                print('%-16s %-24s FAIL: not converged (%s/summary.json)' % (name[:-4], model, out))
+                print('%-16s %-24s FAIL: not converged (%s/summary.json)' % (name[:-4], model, os.path.join(root, kind)))
                 failures.append(name + ' ' + model)
                 continue
-            over = args.budget and s['total_iterations'] > args.budget
+            wall = s['wall'] if kind == 'open' else time.time() - t0
+            budget = args.periodic_budget if kind == 'periodic' and args.periodic_budget else args.budget
+            over = budget and s['total_iterations'] > budget
             print('%-16s %-24s lap time %9.4f s  %4d iterations%s  %.1f s' %
-                  (name[:-4], model, lap_time(out, road), s['total_iterations'],
-                   '  FAIL: budget %d' % args.budget if over else '', s['wall']))
+                  (name[:-4], model, lap_seconds(s), s['total_iterations'],
+                   '  FAIL: budget %d' % budget if over else '', wall))
             if over:
                 failures.append(name + ' ' + model)
     print('%d passed, %d failed' % (2 * len(tracks) - len(failures), len(failures)))
@@ -279,6 +296,30 @@ def phases(summary):
     return ', '.join('%s %d' % (name, it) for name, it in out)
 
 
+def periodic_from_open(lap, root, open_lap, extra=(), may_fail=False):
+    """The periodic lap (MODEL_cyclic) of a vehicle from its open lap in ROOT/open (docs/method.md
+    section 8): the open lap restarted at its own final speed (a continuation of u0), whose start is
+    then nearly periodic; from it one Newton solve, and when that fails, the cyclic file's
+    continuation (penalties loosened, then tightened). The summaries of the periodic lap and of the
+    restart (None, None when one fails and may_fail)."""
+    rows = open(os.path.join(root, 'open', 'solution.csv')).read().strip().split('\n')
+    final_u = float(rows[-1].split(',')[rows[0].split(',').index('u')])
+    restarted = lap.solve(os.path.join(root, 'open_at_final_speed'), list(extra) + [
+        '--guess', os.path.join(root, 'open', 'solution.csv'),
+        '--continuation', 'u0=%.17g:%.17g' % (open_lap['constants']['u0'], final_u)], solver='newton', may_fail=may_fail)
+    if restarted is None:
+        return None, None
+    print('open lap restarted at its final speed %.3f m/s: %.4f s, %d Newton iterations' %
+          (final_u, lap_seconds(restarted), restarted['total_iterations']))
+    start = list(extra) + ['--guess', os.path.join(root, 'open_at_final_speed', 'solution.csv')]
+    cyclic = lap.args.model + '_cyclic'
+    periodic = lap.solve(os.path.join(root, 'periodic'), start + ['--no-continuation'], model=cyclic, solver='newton', may_fail=True)
+    if periodic is None:
+        print('periodic lap: one Newton solve from the open lap failed; the continuation from it follows')
+        periodic = lap.solve(os.path.join(root, 'periodic'), start, model=cyclic, solver='newton', may_fail=may_fail)
+    return periodic, restarted
+
+
 def cmd_vehicle(args):
     """A vehicle's open lap from the model's own start (its continuation), then its periodic lap
     (MODEL_cyclic) from the open one (one Newton solve, else its own continuation); both converged to
@@ -291,22 +332,7 @@ def cmd_vehicle(args):
     open_lap = lap.solve(os.path.join(root, 'open'), solver='newton')
     if args.budget and open_lap['total_iterations'] > args.budget:
         failures.append('open lap: %d Newton iterations, budget %d' % (open_lap['total_iterations'], args.budget))
-    # The periodic lap from the open one (docs/method.md section 8): the open lap restarted at its own
-    # final speed (a continuation of u0), whose start is then nearly periodic; from it one Newton
-    # solve, and when that fails, the cyclic file's continuation (penalties loosened, then tightened).
-    rows = open(os.path.join(root, 'open', 'solution.csv')).read().strip().split('\n')
-    final_u = float(rows[-1].split(',')[rows[0].split(',').index('u')])
-    restarted = lap.solve(os.path.join(root, 'open_at_final_speed'), [
-        '--guess', os.path.join(root, 'open', 'solution.csv'),
-        '--continuation', 'u0=%.17g:%.17g' % (open_lap['constants']['u0'], final_u)], solver='newton')
-    print('open lap restarted at its final speed %.3f m/s: %.4f s, %d Newton iterations' %
-          (final_u, lap_seconds(restarted), restarted['total_iterations']))
-    start = ['--guess', os.path.join(root, 'open_at_final_speed', 'solution.csv')]
-    periodic = lap.solve(os.path.join(root, 'periodic'), start + ['--no-continuation'], model=args.model + '_cyclic',
-                         solver='newton', may_fail=True)
-    if periodic is None:
-        print('periodic lap: one Newton solve from the open lap failed; the continuation from it follows')
-        periodic = lap.solve(os.path.join(root, 'periodic'), start, model=args.model + '_cyclic', solver='newton')
+    periodic, _ = periodic_from_open(lap, root, open_lap)
     for name, s in (('open', open_lap), ('periodic', periodic)):
         r = s['solver']['final_scaled_residual']
         print('%s lap: %.4f s, %d unknowns, %d Newton iterations (%s), scaled residual %.1e, %.1f s wall' %
@@ -350,6 +376,12 @@ def main():
     ap.add_argument('--tol', type=float, default=1e-3)
     ap.add_argument('--constants', nargs='+', default=['m', 'P', 'mu'])
     ap.add_argument('--faster', nargs='*', default=[], help='vehicle: NAME=VALUE changes that make the open lap faster')
+    ap.add_argument('--interpolation', choices=['linear', 'spline'],
+                    help='of the tables (default: costate solve\'s, linear); circuits: spline, as costate track export advises for fitted centre lines')
+    ap.add_argument('--periodic-budget', type=int, default=0,
+                    help='circuits: most Newton iterations a periodic lap may take, its restart included (0: --budget)')
+    ap.add_argument('--periodic-from-open', action='store_true',
+                    help='circuits: the periodic lap from the open lap (restarted at its final speed), as vehicle does')
     ap.add_argument('--budget', type=int, default=0, help='qss, circuits, vehicle: most Newton iterations a (vehicle: the open) lap may take (0: no limit)')
     ap.add_argument('--tracks', help='circuits: a folder of centre-line CSVs')
     ap.add_argument('--point-mass', action='store_true', help='vehicle: not faster than the point mass')
