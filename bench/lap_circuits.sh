@@ -37,8 +37,9 @@ for track in "${tracks[@]}"; do
 import json, sys
 d = json.load(open(sys.argv[1]))
 o = d['objective']
-print('%-14s %-14s %5d iterations  lap time %9.4f s  solve %6.1f s' % (
-    sys.argv[2], d['status'], d['total_iterations'], o['total'] - o['penalty'], d['timings_seconds']['solve']))
+lap = '%9.4f s' % (o['total'] - o['penalty']) if d['status'] == 'converged' else '        - '
+print('%-14s %-14s %5d iterations  lap time %s  solve %6.1f s' % (
+    sys.argv[2], d['status'].replace(' ', '_'), d['total_iterations'], lap, d['timings_seconds']['solve']))
 PY
 done | tee "$out/table.txt"
 awk '{n++; it += $3; t += $(NF-1); ok += ($2 == "converged")} END {printf "%d laps, %d converged, %d iterations, %.1f s of solves\n", n, ok, it, t}' "$out/table.txt"
