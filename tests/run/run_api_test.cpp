@@ -199,7 +199,7 @@ TEST_CASE("a warm start that fails falls back to the model's own start under --s
 
 TEST_CASE("the model's guess is evaluated at the constants of the first problem its continuation solves", "[run]") {
   // The guess x = target t solves the first problem (target = 0: x = 0 with zero costates) exactly,
-  // so that solve needs at most one iteration; at the final target (x = t, zero costates) the x^4
+  // so that solve needs at most one iteration; at the final target (x = 2 t, zero costates) the x^4
   // term needs several.
   costate::symbolic::BuildOptions build;
   build.cache_dir = COSTATE_TEST_CACHE_DIR;
