@@ -309,6 +309,7 @@ void Run::Impl::Setup() {
 // problem its continuation solves: a guess may use a continued constant (a target blended from
 // near the start), and evaluated at the final value it would not be near that first problem.
 std::vector<double> Run::Impl::ModelGuess(bool with_estimate, EvalStatus* estimate_status) {
+  disc->SetConstants(initial_constants);  // a failed attempt may have left them mid-continuation
   if (!model_phases.empty())
     for (const ContinuationParameter& p : model_phases.front().parameters)
       if (disc->GetProblem().FindConstant(p.name) >= 0) disc->SetConstant(p.name, p.ValueAt(0.0));
@@ -376,7 +377,6 @@ void Run::Impl::FromModelGuess() {
                         std::to_string(iterations - attempt_start) + " iterations: " + message + ")");
   Note("start: " + start_notes.back() + "; the model's guess");
   attempt_start = iterations;
-  disc->SetConstants(initial_constants);
   z = ModelGuess(false);
   Attempt(&z, model_phases);
   if (converged) start_used = "guess";
