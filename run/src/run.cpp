@@ -11,6 +11,7 @@
 #include <fstream>
 #include <mutex>
 #include <ostream>
+#include <iomanip>
 #include <sstream>
 #include <thread>
 
@@ -364,7 +365,26 @@ void Run::Impl::Attempt(std::vector<double>* zz, const std::vector<ContinuationP
     if (!outcome.converged) outcome.message = last.message;
     return outcome;
   };
+  // The problems on the path to ContinuationOptions::path_tolerance, the final one to the
+  // backend's own tolerance (newton: both are scaled corrections).
+  std::string final_tolerance;
+  if (std::string(backend->Name()) == "newton" && copt.path_tolerance > 0.0)
+    for (const auto& [name, value] : backend->OptionValues())
+      if (name == "tolerance" && std::stod(value) < copt.path_tolerance) final_tolerance = value;
+  if (!final_tolerance.empty()) {
+    std::ostringstream path_tolerance_text;
+    path_tolerance_text << std::setprecision(17) << copt.path_tolerance;
+    const std::string path_tolerance = path_tolerance_text.str();
+    callbacks.before_solve = [&, path_tolerance](bool on_path) {
+      std::string ignored;
+      backend->SetOption("tolerance", on_path ? path_tolerance : final_tolerance, &ignored);
+    };
+  }
   continuation = RunContinuation(copt, attempt_phases, callbacks, zz);
+  if (!final_tolerance.empty()) {
+    std::string ignored;
+    backend->SetOption("tolerance", final_tolerance, &ignored);
+  }
   converged = continuation.Completed() && last.Converged();
   message = continuation.Completed() ? last.message : continuation.message;
   iterations += continuation.total_iterations;

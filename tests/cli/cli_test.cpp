@@ -507,9 +507,10 @@ TEST_CASE("solve: a model error names the file and line (exit 2)", "[cli]") {
 }
 
 TEST_CASE("solve: a diverging Newton is 'not converged' with a reason (exit 1) and still writes the last iterate", "[cli]") {
-  // x' = u, J = integral (u^2 + x^4 ... ) from a wild start with one iteration allowed.
+  // The brachistochrone from its own guess with one iteration allowed (--start guess: under auto, the
+  // fall-back through regularised controls converges one iteration per step).
   fs::remove_all(Out("diverge"));
-  Run r = Costate("solve " + Example("brachistochrone") + " --max-iterations 1 -o " + Out("diverge") + " --quiet");
+  Run r = Costate("solve " + Example("brachistochrone") + " --max-iterations 1 --start guess -o " + Out("diverge") + " --quiet");
   INFO(r.output);
   CHECK(r.code == 1);
   CHECK(r.output.find("not converged") != std::string::npos);

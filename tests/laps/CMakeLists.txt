@@ -17,17 +17,17 @@ set(laps_cli --costate $<TARGET_FILE:costate>)
 add_test(NAME laps_export COMMAND ${COSTATE_LAPS_PYTHON} ${laps_driver} export ${laps_work} ${laps_cli})
 set_tests_properties(laps_export PROPERTIES FIXTURES_SETUP laps_ring LABELS laps)
 
-# The budgets: 113 and 115 Newton iterations measured (examples/laps/README.md), 10 % spare and more.
-add_test(NAME laps_qss_open COMMAND ${COSTATE_LAPS_PYTHON} ${laps_driver} qss ${laps_work} point_mass_ring --mesh 3000 --budget 130 ${laps_cli})
-add_test(NAME laps_qss_cyclic COMMAND ${COSTATE_LAPS_PYTHON} ${laps_driver} qss ${laps_work} point_mass_ring_cyclic --mesh 3000 --budget 130 ${laps_cli})
+# The budgets: 102 and 105 Newton iterations measured (examples/laps/README.md), 10 % spare.
+add_test(NAME laps_qss_open COMMAND ${COSTATE_LAPS_PYTHON} ${laps_driver} qss ${laps_work} point_mass_ring --mesh 3000 --budget 115 ${laps_cli})
+add_test(NAME laps_qss_cyclic COMMAND ${COSTATE_LAPS_PYTHON} ${laps_driver} qss ${laps_work} point_mass_ring_cyclic --mesh 3000 --budget 115 ${laps_cli})
 # The point mass on the nine circuits of ../shared/tracks/tumftm (skipped without ../shared), open
-# and periodic at 1000 intervals, each in at most 130 iterations (90 to 113 measured).
+# and periodic at 1000 intervals, each in at most 110 iterations (79 to 100 measured).
 add_test(NAME laps_circuits COMMAND ${COSTATE_LAPS_PYTHON} ${laps_driver} circuits ${laps_work} point_mass_ring
-  --tracks ${PROJECT_SOURCE_DIR}/../shared/tracks/tumftm --mesh 1000 --budget 130 ${laps_cli})
+  --tracks ${PROJECT_SOURCE_DIR}/../shared/tracks/tumftm --mesh 1000 --budget 110 ${laps_cli})
 # The motorcycle on the same nine circuits at 1000 intervals: the open lap from its own start, the
 # periodic lap from it (restarted at its final speed, then the cyclic file), each within its budget
-# (measured: open laps 224 to 321 iterations, periodic 84 to 526 with the restart, which takes 55 to
-# 394; see examples/motorcycle/README.md). The tables are
+# (measured: open laps 212 to 317 iterations, periodic 70 to 506 with the restart, which takes 41 to
+# 387; see examples/motorcycle/README.md). The tables are
 # interpolated by splines, as costate track export advises for a fitted centre line: with linear
 # interpolation the open lap of Sakhir stalls at s = 0.93 of the sharpening phase.
 add_test(NAME laps_circuits_motorcycle COMMAND ${COSTATE_LAPS_PYTHON} ${laps_driver} circuits ${laps_work} motorcycle/ring
@@ -57,9 +57,9 @@ set_tests_properties(motorcycle_u_curve PROPERTIES LABELS "laps;slow" TIMEOUT 60
 # the open lap from the model's own start through the model's continuation, then the periodic lap from it,
 # both to the scaled residual 1e-10 and passing costate verify --direct; the car also faster with more grip and more power (each from the
 # model's own start) and not faster than the point mass of the same car data (its periodic lap).
-# Budgets of the open laps: 271 (car) and 214 (motorcycle) Newton iterations measured, 10 % spare.
+# Budgets of the open laps: 248 (car) and 192 (motorcycle) Newton iterations measured, 10 % spare.
 add_test(NAME laps_car COMMAND ${COSTATE_LAPS_PYTHON} ${laps_driver} vehicle ${laps_work} car/ring --mesh 1500
-  --faster mu=1.05 P=253000 --point-mass --budget 300 ${laps_cli})
+  --faster mu=1.05 P=253000 --point-mass --budget 275 ${laps_cli})
 add_test(NAME laps_motorcycle COMMAND ${COSTATE_LAPS_PYTHON} ${laps_driver} vehicle ${laps_work} motorcycle/ring --mesh 1500
-  --budget 235 ${laps_cli})
+  --budget 210 ${laps_cli})
 set_tests_properties(laps_car laps_motorcycle PROPERTIES FIXTURES_REQUIRED laps_ring LABELS "laps;slow" TIMEOUT 1800)

@@ -1,6 +1,7 @@
 // [newton] Parameter continuation (method.md section 5).
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <string>
@@ -309,6 +310,28 @@ TEST_CASE("phases run in sequence and report iterations per phase", "[newton]") 
   CHECK(check.iterations <= 1);
 }
 
+TEST_CASE("only the solves at s = 1 of the last phase are told they solve the final problem", "[newton]") {
+  BasinTarget target;
+  ContinuationCallbacks callbacks = target.Callbacks();
+  std::vector<bool> on_path;
+  callbacks.before_solve = [&on_path](bool path) { on_path.push_back(path); };
+  std::vector<double> z = {0.0};
+  ContinuationSummary summary = costate::RunContinuation(
+      ContinuationOptions(), {{"first half", {{"p", 0.0, 0.5}}}, {"second half", {{"p", 0.5, 1.0}}}}, callbacks, &z);
+  INFO(summary.FullReport());
+  REQUIRE(summary.Completed());
+  REQUIRE(on_path.size() == summary.steps.size());
+  int final_solves = 0;
+  for (size_t i = 0; i < summary.steps.size(); ++i) {
+    const bool final_problem = summary.steps[i].phase == 1 && summary.steps[i].s == 1.0;
+    CHECK(on_path[i] == !final_problem);
+    final_solves += final_problem;
+  }
+  CHECK(final_solves >= 1);
+  // The end of the first phase (p = 0.5) was solved, and on the path.
+  CHECK(std::count(target.solved_at.begin(), target.solved_at.end(), 0.5) == 1);
+}
+
 TEST_CASE("continuation input errors are reported before any solve", "[newton]") {
   BasinTarget target;
   std::vector<double> z = {0.0};
@@ -361,4 +384,8 @@ TEST_CASE("step-control options are set by name and refused with the reason", "[
   CHECK(why.find("initial_step must be in (0, 1]") != std::string::npos);
   CHECK(options.initial_step == 0.5);  // unchanged by a refused value
   CHECK(options.quick_iterations == 8);
+  CHECK(options.path_tolerance == 1e-4);
+  CHECK(options.Set("path_tolerance", 0, &why));
+  CHECK_FALSE(options.Set("path_tolerance", 1, &why));
+  CHECK(why == "ContinuationOptions::path_tolerance must be in [0, 1), got 1");
 }

@@ -236,3 +236,30 @@ continuation:
   CHECK(at_once.summary.total_iterations >= 3);
   CHECK(at_once.summary.objective.total == Approx(reached.summary.objective.total).epsilon(1e-10));
 }
+
+TEST_CASE("the continuation's path is solved to path_tolerance, its final problem to the solver's tolerance", "[run]") {
+  // The natural-coordinate swing-up through its stiffening continuation (10 solves).
+  const costate::Model model = Example("multibody/pendulum");
+  costate::RunOptions exact, loose;
+  exact.intervals = loose.intervals = 100;
+  exact.continuation_options.path_tolerance = 0.0;
+  REQUIRE(loose.continuation_options.path_tolerance == 1e-4);  // the default
+  const costate::RunResult every = costate::Solve(model, exact);
+  const costate::RunResult path = costate::Solve(model, loose);
+  REQUIRE(every.summary.Converged());
+  REQUIRE(path.summary.Converged());
+  REQUIRE(path.summary.continuation_steps.size() >= 2);
+  // The newton backend's tolerance is back at its own value after the run, and the last solve met it.
+  CHECK(path.summary.last_solve.Detail("final_scaled_correction") <= 1e-10);
+  for (const auto& [name, value] : path.summary.solver_options)
+    if (name == "tolerance") CHECK(std::stod(value) == 1e-10);
+  CHECK(path.summary.objective.total == Approx(every.summary.objective.total).epsilon(1e-10));
+  // The path's solves stop earlier: fewer iterations on the path and in all.
+  int path_iterations = 0, exact_iterations = 0;
+  for (size_t i = 0; i + 1 < path.summary.continuation_steps.size(); ++i)
+    path_iterations += path.summary.continuation_steps[i].iterations;
+  for (size_t i = 0; i + 1 < every.summary.continuation_steps.size(); ++i)
+    exact_iterations += every.summary.continuation_steps[i].iterations;
+  CHECK(path_iterations < exact_iterations);
+  CHECK(path.summary.total_iterations < every.summary.total_iterations);
+}

@@ -87,7 +87,8 @@ bool ContinuationOptions::Set(const std::string& name, double value, std::string
                                                 {"min_step", &changed.min_step},
                                                 {"max_step", &changed.max_step},
                                                 {"growth_factor", &changed.growth_factor},
-                                                {"reduction_factor", &changed.reduction_factor}};
+                                                {"reduction_factor", &changed.reduction_factor},
+                                                {"path_tolerance", &changed.path_tolerance}};
   const std::map<std::string, int*> integers = {{"quick_iterations", &changed.quick_iterations},
                                                 {"max_solves", &changed.max_solves}};
   if (auto it = reals.find(name); it != reals.end()) {
@@ -126,6 +127,8 @@ bool ContinuationOptions::IsValid(std::string* why) const {
     out << "ContinuationOptions::quick_iterations must be non-negative, got " << quick_iterations;
   } else if (max_solves < 1) {
     out << "ContinuationOptions::max_solves must be at least 1, got " << max_solves;
+  } else if (!(path_tolerance >= 0.0 && path_tolerance < 1.0)) {
+    out << "ContinuationOptions::path_tolerance must be in [0, 1), got " << path_tolerance;
   } else if (print_level < 0 || print_level > 1) {
     out << "ContinuationOptions::print_level must be 0 or 1, got " << print_level;
   } else {
@@ -258,6 +261,7 @@ ContinuationSummary RunContinuation(const ContinuationOptions& options, const st
   std::vector<double> z_try;
   auto solve = [&](int phase_index, double s, double step) -> bool {
     z_try = z_accepted;
+    if (callbacks.before_solve) callbacks.before_solve(phase_index + 1 < static_cast<int>(phases.size()) || s < 1.0);
     SolveOutcome outcome;
     try {
       outcome = callbacks.solve_from(&z_try);

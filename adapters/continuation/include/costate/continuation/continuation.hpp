@@ -69,6 +69,12 @@ struct ContinuationOptions {
   int quick_iterations = 5;
   // Total number of solves (accepted or not) over all phases before stopping with kStepLimit.
   int max_solves = 1000;
+  // Tolerance of the problems on the path (every one but the final problem, see
+  // ContinuationCallbacks::before_solve), in the newton backend's measure, the scaled correction:
+  // they only carry the solution to the next step, and Newton's last, quadratically converging
+  // iterations to 1e-10 are wasted on them (method.md section 5). 0: every problem to the solver's
+  // own tolerance. A solver tolerance above it wins.
+  double path_tolerance = 1e-4;
   // Solve at s = 0 of the first phase before stepping (the start Z need not solve the start
   // problem). A later phase solves at its s = 0 only when its start values differ from the values
   // left by the previous phase.
@@ -79,7 +85,7 @@ struct ContinuationOptions {
 
   bool IsValid(std::string* why) const;
   // Sets the step-control option `name` (initial_step, min_step, max_step, growth_factor,
-  // reduction_factor, quick_iterations, max_solves); false with *why for an unknown name, a
+  // reduction_factor, quick_iterations, max_solves, path_tolerance); false with *why for an unknown name, a
   // non-integer count or a value IsValid refuses (the options are then unchanged).
   bool Set(const std::string& name, double value, std::string* why);
 };
@@ -98,6 +104,10 @@ struct ContinuationCallbacks {
   // Solves from the warm start *z, leaving its last iterate there (the driver restores the last
   // accepted solution itself on failure). Must not throw (an exception counts as a failed solve).
   std::function<SolveOutcome(std::vector<double>* z)> solve_from;
+  // Optional: called before every solve, with true for a problem on the path (every solve but those
+  // at s = 1 of the last phase) and false for the final problem. A caller may solve the path's
+  // problems to ContinuationOptions::path_tolerance only (the Run does, for the newton backend).
+  std::function<void(bool on_path)> before_solve;
 };
 
 // Adapts a NewtonSolver to ContinuationCallbacks::solve_from. When last_summary is given it receives
