@@ -9,9 +9,9 @@
 #include <chrono>
 #include <condition_variable>
 #include <fstream>
+#include <iomanip>
 #include <mutex>
 #include <ostream>
-#include <iomanip>
 #include <sstream>
 #include <thread>
 

@@ -241,6 +241,44 @@ TEST_CASE("KLU refactorisation gives the same solution as a fresh factorisation"
   CHECK(always_fresh.statistics().refactorisations == 0);
 }
 
+TEST_CASE("KLU pivots afresh in the first solve when the refactorisation's pivot growth is too large", "[newton]") {
+  // A = [[e, 0, 1], [a, b, 0], [0, d, c]] (irreducible: 0 -> 2 -> 1 -> 0). With a = 1e-9 the first
+  // factorisation pivots on e = 1e-6; with a = 1 the same pivots give U(1, 2) = -a/e = -1e6 while
+  // the diagonal of U, and so the rcond estimate, stays as it was: only the pivot growth, checked
+  // during the solve, reveals it.
+  SparsePattern p;
+  p.rows = p.cols = 3;
+  p.col_ptr = {0, 2, 4, 6};
+  p.row_index = {0, 1, 1, 2, 0, 2};
+  const std::vector<double> first = {1e-6, 1e-9, 1.0, 1e-12, 1.0, 1.0};
+  const std::vector<double> second = {1e-6, 1.0, 1.0, 1e-12, 1.0, 1.0};
+  costate::KluSolver klu;
+  REQUIRE(klu.Analyse(p) == LinearSolverStatus::kOk);
+  REQUIRE(klu.Factorise(first.data()) == LinearSolverStatus::kOk);
+  REQUIRE(klu.Factorise(second.data()) == LinearSolverStatus::kOk);
+  CHECK(klu.statistics().refactorisations == 1);  // kept for now: the growth check is pending
+  // x = (1, 2, 3): b = A x
+  const std::vector<double> x = {1.0, 2.0, 3.0};
+  std::vector<double> rhs = {1e-6 * x[0] + x[2], x[0] + x[1], 1e-12 * x[1] + x[2]};
+  REQUIRE(klu.Solve(rhs.data()) == LinearSolverStatus::kOk);
+  CHECK(klu.statistics().refactorisations == 0);
+  CHECK(klu.statistics().refactor_fallbacks == 1);
+  CHECK(klu.statistics().factorisations == 2);
+  // The same answer as a solver that factorises the second matrix afresh (A's condition is 1e6).
+  costate::KluSolver fresh;
+  REQUIRE(fresh.Analyse(p) == LinearSolverStatus::kOk);
+  REQUIRE(fresh.Factorise(second.data()) == LinearSolverStatus::kOk);
+  std::vector<double> expected = {1e-6 * x[0] + x[2], x[0] + x[1], 1e-12 * x[1] + x[2]};
+  REQUIRE(fresh.Solve(expected.data()) == LinearSolverStatus::kOk);
+  CHECK(MaxDifference(rhs, expected) < 1e-15);
+  CHECK(MaxDifference(rhs, x) < 1e-8);
+  // The next solve uses the fresh factors directly.
+  std::vector<double> again = {1e-6 * x[0] + x[2], x[0] + x[1], 1e-12 * x[1] + x[2]};
+  REQUIRE(klu.Solve(again.data()) == LinearSolverStatus::kOk);
+  CHECK(klu.statistics().factorisations == 2);
+  CHECK(MaxDifference(again, expected) < 1e-15);
+}
+
 TEST_CASE("KLU falls back to a full factorisation when the old pivot becomes zero", "[newton]") {
   // [[4, 1], [1, 3]] pivots on (0, 0); with A(0, 0) = 0 the same pivot order breaks down, but the
   // matrix [[0, 1], [1, 3]] is perfectly regular with row pivoting.

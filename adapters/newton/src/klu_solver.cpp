@@ -3,7 +3,9 @@
 #include <klu.h>
 
 #include <cmath>
+#include <future>
 #include <sstream>
+#include <vector>
 
 #include "sorted_pattern.hpp"
 
@@ -18,8 +20,20 @@ struct KluSolver::Impl {
   // Quality of the last full factorisation: the yardstick for accepting a refactorisation.
   double full_rcond = 0.0;
   double full_rgrowth = 0.0;
+  // The pivot growth of a refactorisation is checked on a second thread while the first Solve runs
+  // (klu_rgrowth only reads the factors; klu_solve writes only Numeric->Xwork): O(|A| + |U|), a
+  // quarter of the factorisation's time on the laps. Solve redoes its work after a full
+  // factorisation when the check fails.
+  std::future<double> pending_rgrowth;
+  double* gathered = nullptr;  // the values of the last Factorise (the caller's array when sorted)
+  std::vector<double> rhs_copy;
 
+  void WaitForPendingCheck() {
+    if (pending_rgrowth.valid()) pending_rgrowth.wait();
+  }
   void FreeNumeric() {
+    WaitForPendingCheck();
+    pending_rgrowth = std::future<double>();
     if (numeric) klu_free_numeric(&numeric, &common);
     numeric = nullptr;
   }
@@ -32,11 +46,11 @@ struct KluSolver::Impl {
     if (!numeric || !klu_rcond(symbolic, numeric, &common)) return 0.0;
     return common.rcond;
   }
-  double Rgrowth(double* values) {
-    if (!numeric ||
-        !klu_rgrowth(pattern.col_ptr(), pattern.row_index(), values, symbolic, numeric, &common))
+  double Rgrowth(double* values) { return Rgrowth(values, &common); }
+  double Rgrowth(double* values, klu_common* with) {
+    if (!numeric || !klu_rgrowth(pattern.col_ptr(), pattern.row_index(), values, symbolic, numeric, with))
       return 0.0;
-    return common.rgrowth;
+    return with->rgrowth;
   }
   // Column (of the original matrix) whose U diagonal entry is smallest in magnitude: the unknown
   // to name when the factorisation is numerically, not exactly, singular.
@@ -87,7 +101,10 @@ LinearSolverStatus KluSolver::Analyse(const SparsePattern& pattern) {
 LinearSolverStatus KluSolver::Factorise(const double* values) {
   Impl& m = *impl_;
   if (!m.symbolic) return SetStatus(LinearSolverStatus::kInvalidInput, "klu: Factorise before Analyse");
+  m.WaitForPendingCheck();  // the factors it reads are about to change
+  m.pending_rgrowth = std::future<double>();
   double* x = const_cast<double*>(m.pattern.Gather(values));  // KLU's API is not const-correct
+  m.gathered = x;
 
   // Cheap path: same pivot order as the last full factorisation.
   if (m.numeric && m.options.reuse_pivot_order) {
@@ -95,18 +112,24 @@ LinearSolverStatus KluSolver::Factorise(const double* values) {
                                 &m.common);
     if (ok && m.common.status == KLU_OK) {
       const double rcond = m.Rcond();
-      const double rgrowth = m.Rgrowth(x);
-      const double ratio = m.options.refactor_quality_ratio;
-      if (rcond > 0.0 && rcond >= ratio * m.full_rcond && rgrowth >= ratio * m.full_rgrowth) {
+      if (rcond > 0.0 && rcond >= m.options.refactor_quality_ratio * m.full_rcond) {
         ++statistics_.refactorisations;
         statistics_.last_rcond = rcond;
+        // The pivot growth is judged in Solve, computed meanwhile (Impl::pending_rgrowth).
+        m.pending_rgrowth = std::async(std::launch::async, [&m, x, common = m.common]() mutable {
+          return m.Rgrowth(x, &common);
+        });
         return SetStatus(LinearSolverStatus::kOk);
       }
     }
     // A failed refactorisation leaves the values partially defined: pivot afresh.
     ++statistics_.refactor_fallbacks;
   }
+  return FactoriseWithPivoting(x);
+}
 
+LinearSolverStatus KluSolver::FactoriseWithPivoting(double* x) {
+  Impl& m = *impl_;
   m.FreeNumeric();
   m.numeric = klu_factor(m.pattern.col_ptr(), m.pattern.row_index(), x, m.symbolic, &m.common);
   ++statistics_.factorisations;
@@ -144,8 +167,23 @@ LinearSolverStatus KluSolver::Solve(double* rhs, int num_rhs) {
   Impl& m = *impl_;
   if (!m.numeric) return SetStatus(LinearSolverStatus::kInvalidInput, "klu: Solve without a valid factorisation");
   if (num_rhs < 1) return SetStatus(LinearSolverStatus::kInvalidInput, "klu: num_rhs must be >= 1");
+  const bool checking = m.pending_rgrowth.valid();
+  if (checking) m.rhs_copy.assign(rhs, rhs + static_cast<size_t>(size_) * num_rhs);
   ++statistics_.solves;
-  if (!klu_solve(m.symbolic, m.numeric, size_, num_rhs, rhs, &m.common)) {
+  const bool solved = klu_solve(m.symbolic, m.numeric, size_, num_rhs, rhs, &m.common);
+  if (checking) {
+    const double rgrowth = m.pending_rgrowth.get();
+    if (!(rgrowth >= m.options.refactor_quality_ratio * m.full_rgrowth)) {
+      // The kept pivot order let the entries of U grow: pivot afresh and solve again.
+      --statistics_.refactorisations;
+      ++statistics_.refactor_fallbacks;
+      const LinearSolverStatus refactored = FactoriseWithPivoting(m.gathered);
+      if (refactored != LinearSolverStatus::kOk) return refactored;
+      std::copy(m.rhs_copy.begin(), m.rhs_copy.end(), rhs);
+      return Solve(rhs, num_rhs);
+    }
+  }
+  if (!solved) {
     std::ostringstream out;
     out << "klu_solve failed (KLU status " << m.common.status << ")";
     return SetStatus(LinearSolverStatus::kFailed, out.str());

@@ -565,13 +565,7 @@ class NewtonSolver::Run {
       ScopedTimer timer(&summary.timings.factorisation);
       factor_status = linear->Factorise(values.data());
     }
-    if (factor_status == LinearSolverStatus::kSingular) {
-      const int column = linear->singular_column();
-      std::string what = column >= 0 && column < n
-                             ? "no pivot for " + SafeUnknownName(system, column) + " (column " + std::to_string(column) + ")"
-                             : linear->message();
-      return Stop(NewtonStatus::kSingularJacobian, "Jacobian is singular at iteration " + std::to_string(k) + ": " + what);
-    }
+    if (factor_status == LinearSolverStatus::kSingular) return StopSingular(k);
     if (factor_status != LinearSolverStatus::kOk)
       return Stop(NewtonStatus::kLinearSolverFailed, "factorisation at iteration " + std::to_string(k) + ": " + linear->message());
     ComputeRowScale(*pattern, values, weight, &row_scale);
@@ -581,10 +575,21 @@ class NewtonSolver::Run {
     return true;
   }
 
+  bool StopSingular(int k) {
+    const int column = linear->singular_column();
+    std::string what = column >= 0 && column < n
+                           ? "no pivot for " + SafeUnknownName(system, column) + " (column " + std::to_string(column) + ")"
+                           : linear->message();
+    return Stop(NewtonStatus::kSingularJacobian, "Jacobian is singular at iteration " + std::to_string(k) + ": " + what);
+  }
+
   // ---- Step 1: the Newton correction dZ = -J_k^{-1} F(Z^k) and its scaled norm.
   bool NewtonCorrection(int k, NewtonIterationRecord* record) {
-    if (!SolveCorrection(f, &dz))
+    if (!SolveCorrection(f, &dz)) {
+      // KLU may pivot afresh in this first solve after a refactorisation (klu_solver.hpp).
+      if (linear->status() == LinearSolverStatus::kSingular) return StopSingular(k);
       return Stop(NewtonStatus::kLinearSolverFailed, "solve at iteration " + std::to_string(k) + ": " + linear->message());
+    }
     if (!AllFinite(dz)) {
       // Only a (numerically) singular matrix produces this from finite data.
       return Stop(NewtonStatus::kSingularJacobian, "Newton correction at iteration " + std::to_string(k) +

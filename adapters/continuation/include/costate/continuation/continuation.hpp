@@ -85,8 +85,8 @@ struct ContinuationOptions {
 
   bool IsValid(std::string* why) const;
   // Sets the step-control option `name` (initial_step, min_step, max_step, growth_factor,
-  // reduction_factor, quick_iterations, max_solves, path_tolerance); false with *why for an unknown name, a
-  // non-integer count or a value IsValid refuses (the options are then unchanged).
+  // reduction_factor, quick_iterations, max_solves, path_tolerance); false with *why for an
+  // unknown name, a non-integer count or a value IsValid refuses (the options are then unchanged).
   bool Set(const std::string& name, double value, std::string* why);
 };
 

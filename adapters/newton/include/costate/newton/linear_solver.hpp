@@ -84,7 +84,8 @@ class LinearSolver {
   virtual const char* Name() const = 0;
   // Orders the square pattern once; the pattern is copied. Must precede Factorise.
   virtual LinearSolverStatus Analyse(const SparsePattern& pattern) = 0;
-  // values: nnz entries in the order of the analysed pattern.
+  // values: nnz entries in the order of the analysed pattern. They must stay unchanged until the
+  // next Solve (KLU checks the refactorisation's pivot growth from them during that Solve).
   virtual LinearSolverStatus Factorise(const double* values) = 0;
   // Overwrites rhs (column-major, Size() x num_rhs) with the solution of A x = rhs.
   virtual LinearSolverStatus Solve(double* rhs, int num_rhs = 1) = 0;
