@@ -5,6 +5,7 @@
 #include <cmath>
 #include <future>
 #include <sstream>
+#include <system_error>
 #include <vector>
 
 #include "sorted_pattern.hpp"
@@ -115,11 +116,17 @@ LinearSolverStatus KluSolver::Factorise(const double* values) {
       if (rcond > 0.0 && rcond >= m.options.refactor_quality_ratio * m.full_rcond) {
         ++statistics_.refactorisations;
         statistics_.last_rcond = rcond;
-        // The pivot growth is judged in Solve, computed meanwhile (Impl::pending_rgrowth).
-        m.pending_rgrowth = std::async(std::launch::async, [&m, x, common = m.common]() mutable {
-          return m.Rgrowth(x, &common);
-        });
-        return SetStatus(LinearSolverStatus::kOk);
+        // The pivot growth is judged in Solve, computed meanwhile (Impl::pending_rgrowth); here
+        // only when no thread can be started.
+        try {
+          m.pending_rgrowth = std::async(std::launch::async, [&m, x, common = m.common]() mutable {
+            return m.Rgrowth(x, &common);
+          });
+          return SetStatus(LinearSolverStatus::kOk);
+        } catch (const std::system_error&) {
+          if (m.Rgrowth(x) >= m.options.refactor_quality_ratio * m.full_rgrowth) return SetStatus(LinearSolverStatus::kOk);
+          --statistics_.refactorisations;
+        }
       }
     }
     // A failed refactorisation leaves the values partially defined: pivot afresh.
