@@ -2,6 +2,7 @@
 
 #include <klu.h>
 
+#include <algorithm>
 #include <cmath>
 #include <future>
 #include <sstream>
@@ -22,8 +23,8 @@ struct KluSolver::Impl {
   double full_rcond = 0.0;
   double full_rgrowth = 0.0;
   // The pivot growth of a refactorisation is checked on a second thread while the first Solve runs
-  // (klu_rgrowth only reads the factors; klu_solve writes only Numeric->Xwork): O(|A| + |U|), a
-  // quarter of the factorisation's time on the laps. Solve redoes its work after a full
+  // (klu_rgrowth only reads the factors; klu_solve writes only Numeric->Xwork): O(|A| + |U|), about
+  // a third of a refactorisation's time on the laps. Solve redoes its work after a full
   // factorisation when the check fails.
   std::future<double> pending_rgrowth;
   double* gathered = nullptr;  // the values of the last Factorise (the caller's array when sorted)
