@@ -9,7 +9,6 @@
 #include <chrono>
 #include <condition_variable>
 #include <fstream>
-#include <iomanip>
 #include <mutex>
 #include <ostream>
 #include <sstream>
@@ -372,9 +371,7 @@ void Run::Impl::Attempt(std::vector<double>* zz, const std::vector<ContinuationP
     for (const auto& [name, value] : backend->OptionValues())
       if (name == "tolerance" && std::stod(value) < copt.path_tolerance) final_tolerance = value;
   if (!final_tolerance.empty()) {
-    std::ostringstream path_tolerance_text;
-    path_tolerance_text << std::setprecision(17) << copt.path_tolerance;
-    const std::string path_tolerance = path_tolerance_text.str();
+    const std::string path_tolerance = FormatExactDouble(copt.path_tolerance);
     callbacks.before_solve = [&, path_tolerance](bool on_path) {
       std::string ignored;
       backend->SetOption("tolerance", on_path ? path_tolerance : final_tolerance, &ignored);

@@ -30,12 +30,13 @@ struct KluSolver::Impl {
   double* gathered = nullptr;  // the values of the last Factorise (the caller's array when sorted)
   std::vector<double> rhs_copy;
 
-  void WaitForPendingCheck() {
+  // Before the factors it reads change or go.
+  void DiscardPendingCheck() {
     if (pending_rgrowth.valid()) pending_rgrowth.wait();
+    pending_rgrowth = std::future<double>();
   }
   void FreeNumeric() {
-    WaitForPendingCheck();
-    pending_rgrowth = std::future<double>();
+    DiscardPendingCheck();
     if (numeric) klu_free_numeric(&numeric, &common);
     numeric = nullptr;
   }
@@ -103,8 +104,7 @@ LinearSolverStatus KluSolver::Analyse(const SparsePattern& pattern) {
 LinearSolverStatus KluSolver::Factorise(const double* values) {
   Impl& m = *impl_;
   if (!m.symbolic) return SetStatus(LinearSolverStatus::kInvalidInput, "klu: Factorise before Analyse");
-  m.WaitForPendingCheck();  // the factors it reads are about to change
-  m.pending_rgrowth = std::future<double>();
+  m.DiscardPendingCheck();
   double* x = const_cast<double*>(m.pattern.Gather(values));  // KLU's API is not const-correct
   m.gathered = x;
 
