@@ -26,12 +26,13 @@ add_test(NAME laps_circuits COMMAND ${COSTATE_LAPS_PYTHON} ${laps_driver} circui
   --tracks ${PROJECT_SOURCE_DIR}/../shared/tracks/tumftm --mesh 1000 --budget 110 ${laps_cli})
 # The motorcycle on the same nine circuits at 1000 intervals: the open lap from its own start, the
 # periodic lap from it (restarted at its final speed, then the cyclic file), each within its budget
-# (measured: open laps 212 to 317 iterations, periodic 70 to 506 with the restart, which takes 41 to
-# 387; see examples/motorcycle/README.md). The tables are
+# (measured with freshly generated plugins, as CI builds them: open laps 214 to 381 iterations, Sakhir
+# the most; periodic 70 to 514 with the restart, which takes 41 to 395; see examples/motorcycle/README.md).
+# The tables are
 # interpolated by splines, as costate track export advises for a fitted centre line: with linear
 # interpolation the open lap of Sakhir stalls at s = 0.93 of the sharpening phase.
 add_test(NAME laps_circuits_motorcycle COMMAND ${COSTATE_LAPS_PYTHON} ${laps_driver} circuits ${laps_work} motorcycle/ring
-  --tracks ${PROJECT_SOURCE_DIR}/../shared/tracks/tumftm --mesh 1000 --interpolation spline --periodic-from-open --budget 360 --periodic-budget 600 ${laps_cli})
+  --tracks ${PROJECT_SOURCE_DIR}/../shared/tracks/tumftm --mesh 1000 --interpolation spline --periodic-from-open --budget 420 --periodic-budget 600 ${laps_cli})
 set_tests_properties(laps_circuits laps_circuits_motorcycle PROPERTIES LABELS "laps;slow" SKIP_RETURN_CODE 77 TIMEOUT 1800)
 add_test(NAME laps_ordering COMMAND ${COSTATE_LAPS_PYTHON} ${laps_driver} ordering ${laps_work} point_mass_ring --mesh 500 ${laps_cli})
 add_test(NAME laps_sensitivity COMMAND ${COSTATE_LAPS_PYTHON} ${laps_driver} sensitivity ${laps_work} point_mass_ring --mesh 500 ${laps_cli})
