@@ -55,9 +55,13 @@ struct Discretisation::Workspace {
   // the two nodes (0, 1) and at the midpoint (Abar, Wt, with the midpoint costate lambda~), the
   // node momenta P = A^T lambda, the LU of Abar, and the plugin outputs they are read from.
   Eigen::MatrixXd A0, A1, Abar, W0, W1, Wt;
-  Eigen::VectorXd P0, P1;
+  Eigen::VectorXd P0, P1, rhs_n, product_n;
   Eigen::PartialPivLU<Eigen::MatrixXd> lu_abar;
   std::vector<double> a_out, w_out, sxx_out;
+  // MomentumJacobian's blocks, sized once: no allocation per interval (D, d/d delta_x, the
+  // transposed D_lambda and Q, the interval's two blocks, a difference and a product; the
+  // arithmetic is that of the expressions they replace, in the same order).
+  Eigen::MatrixXd D, Ddelta, DlambdaT, Qt, left, right, dW, product;
 };
 
 Discretisation::Discretisation(Problem problem, Mesh mesh, DataTables data, DiscretisationOptions options)
@@ -143,6 +147,16 @@ std::unique_ptr<Discretisation::Workspace> Discretisation::MakeWorkspace() const
     ws.a_out.resize(problem_.Pattern(Block::kA).nnz());
     ws.w_out.resize(problem_.Model().W.nnz);
     ws.sxx_out.resize(problem_.Model().S_xx.nnz);
+    ws.rhs_n.resize(n_);
+    ws.product_n.resize(n_);
+    ws.product.resize(ny_, n_);
+    ws.D.resize(ny_, ny_);
+    ws.Ddelta.resize(ny_, n_);
+    ws.DlambdaT.resize(n_, ny_);
+    ws.Qt.resize(n_, ny_);
+    ws.left.resize(ny_, ny_);
+    ws.right.resize(ny_, ny_);
+    ws.dW.resize(n_, n_);
   }
   ws.block_m.resize(nnz_block_);
   ws.block_d.resize(nnz_block_);
@@ -774,13 +788,13 @@ EvalStatus Discretisation::MomentumMidpoint(int k, const double* y0, const doubl
   const std::vector<std::string>& eq = problem_.EquationNames();
   auto evaluate = [&](costate_point_fn fn, const char* fn_name, const costate_point& p, const int32_t* row,
                       const int32_t* col, std::vector<double>& out, Eigen::MatrixXd* dense,
-                      const std::string& where) -> EvalStatus {
+                      const auto& where) -> EvalStatus {
     const int nnz = static_cast<int>(out.size());
     EvalStatus st = CheckPluginOutput(
         fn(&p, out.data()), out.data(), nnz, fn_name,
         // A's rows are the dynamics equations, W's the costate equations (W_jk = d(A^T lambda)_j/dx_k).
         [&](int e) { return std::make_pair("equation '" + eq[(fn == model.eval_A ? n_ : 0) + row[e]] + "'", std::string(fn_name)); },
-        [&] { return where; });
+        where);
     if (!st.ok()) return st;
     dense->setZero();
     for (int e = 0; e < nnz; ++e) (*dense)(row[e], col[e]) = out[e];
@@ -792,7 +806,8 @@ EvalStatus Discretisation::MomentumMidpoint(int k, const double* y0, const doubl
   Eigen::VectorXd* node_p[2] = {&ws.P0, &ws.P1};
   for (int side = 0; side < 2; ++side) {
     const int node = k + side;
-    const std::string where = " at node " + std::to_string(node) + " (" + PointLabel(mesh_.Node(node)) + ")";
+    // Built only for a message: a label per interval and evaluation cost more than A itself.
+    auto where = [&] { return " at node " + std::to_string(node) + " (" + PointLabel(mesh_.Node(node)) + ")"; };
     costate_point q{};
     q.z = mesh_.Node(node);
     q.y = ends[side];
@@ -805,20 +820,22 @@ EvalStatus Discretisation::MomentumMidpoint(int k, const double* y0, const doubl
     if (!st.ok()) return st;
     *node_p[side] = node_a[side]->transpose() * Eigen::Map<const Eigen::VectorXd>(ends[side] + n_, n_);
   }
-  const std::string where = " on interval " + std::to_string(k) + " (" + PointLabel(ws.zbar) + ")";
+  auto where = [&] { return " on interval " + std::to_string(k) + " (" + PointLabel(ws.zbar) + ")"; };
   EvalStatus st = evaluate(model.eval_A, "eval_A", ws.point, pa.row.data(), pa.col.data(), ws.a_out, &ws.Abar, where);
   if (!st.ok()) return st;
   ws.lu_abar.compute(ws.Abar);
-  if (!(ws.lu_abar.rcond() > 1e-14))
-    return EvalFailure(COSTATE_NONFINITE, "the mass matrix A is singular" + where + " (reciprocal condition " +
-                                          ShortNumber(ws.lu_abar.rcond()) + ")");
+  if (const double rcond = ws.lu_abar.rcond(); !(rcond > 1e-14))
+    return EvalFailure(COSTATE_NONFINITE, "the mass matrix A is singular" + where() + " (reciprocal condition " +
+                                          ShortNumber(rcond) + ")");
   Eigen::Map<Eigen::VectorXd> lambda_mid(ws.ybar.data() + n_, n_);
-  lambda_mid = ws.lu_abar.transpose().solve(0.5 * (ws.P0 + ws.P1));
+  ws.rhs_n = 0.5 * (ws.P0 + ws.P1);
+  lambda_mid = ws.lu_abar.transpose().solve(ws.rhs_n);
   st = evaluate(model.eval_W, "eval_W", ws.point, pw.row, pw.col, ws.w_out, &ws.Wt, where);
   if (!st.ok()) return st;
   const Eigen::Map<const Eigen::VectorXd> delta_x(ws.delta.data(), n_);
-  Eigen::Map<Eigen::VectorXd>(ws.delta.data() + n_, n_) =
-      ws.lu_abar.transpose().solve((ws.P1 - ws.P0) / ws.h - ws.Wt * delta_x);
+  ws.product_n.noalias() = ws.Wt * delta_x;
+  ws.rhs_n = (ws.P1 - ws.P0) / ws.h - ws.product_n;
+  Eigen::Map<Eigen::VectorXd>(ws.delta.data() + n_, n_) = ws.lu_abar.transpose().solve(ws.rhs_n);
   return {};
 }
 
@@ -845,7 +862,8 @@ EvalStatus Discretisation::MomentumJacobian(int k, double* values, Workspace& ws
   if (!st.ok()) return st;
 
   // D = dR/d(xbar, lambda~) at fixed delta_x and P.
-  Eigen::MatrixXd D = Eigen::MatrixXd::Zero(ny_, ny_);
+  Eigen::MatrixXd& D = ws.D;
+  D.setZero();
   for (int e = 0; e < pdndy.nnz(); ++e) D(pdndy.row[e], pdndy.col[e]) += ws.dndy[e];
   for (int e = 0; e < pdndu.nnz() && m_ > 0; ++e)
     for (int j = 0; j < ny_; ++j) D(pdndu.row[e], j) += ws.dndu[e] * ws.dudy(pdndu.col[e], j);
@@ -857,17 +875,24 @@ EvalStatus Discretisation::MomentumJacobian(int k, double* values, Workspace& ws
   }
   for (int e = 0; e < psxx.nnz; ++e) D(psxx.row[e], psxx.col[e]) += ws.sxx_out[e];  // d(Wt^T delta_x)/dxbar
   // d/d delta_x: Abar in the state rows, Wt^T in the costate rows.
-  Eigen::MatrixXd Ddelta(ny_, n);
+  Eigen::MatrixXd& Ddelta = ws.Ddelta;
   Ddelta.topRows(n) = ws.Wt.transpose();
   Ddelta.bottomRows(n) = ws.Abar;
   // Q = D_lambda Abar^{-T}, through Q^T = Abar^{-1} D_lambda^T.
-  const Eigen::MatrixXd Q = ws.lu_abar.solve(D.rightCols(n).transpose()).transpose();
+  ws.DlambdaT = D.rightCols(n).transpose();
+  ws.Qt = ws.lu_abar.solve(ws.DlambdaT);
+  const auto Q = ws.Qt.transpose();
   const double inv_h = 1.0 / ws.h;
-  Eigen::MatrixXd left(ny_, ny_), right(ny_, ny_);
-  left.leftCols(n) = 0.5 * D.leftCols(n) - inv_h * Ddelta + 0.5 * Q * (ws.W0 - ws.Wt);
-  left.rightCols(n) = 0.5 * Q * ws.A0.transpose();
-  right.leftCols(n) = 0.5 * D.leftCols(n) + inv_h * Ddelta + 0.5 * Q * (ws.W1 - ws.Wt);
-  right.rightCols(n) = 0.5 * Q * ws.A1.transpose();
+  Eigen::MatrixXd& left = ws.left;
+  Eigen::MatrixXd& right = ws.right;
+  ws.dW = ws.W0 - ws.Wt;
+  ws.product.noalias() = 0.5 * Q * ws.dW;
+  left.leftCols(n) = 0.5 * D.leftCols(n) - inv_h * Ddelta + ws.product;
+  left.rightCols(n).noalias() = 0.5 * Q * ws.A0.transpose();
+  ws.dW = ws.W1 - ws.Wt;
+  ws.product.noalias() = 0.5 * Q * ws.dW;
+  right.leftCols(n) = 0.5 * D.leftCols(n) + inv_h * Ddelta + ws.product;
+  right.rightCols(n).noalias() = 0.5 * Q * ws.A1.transpose();
   left.topLeftCorner(n, n) += inv_h * ws.W0;
   left.topRightCorner(n, n) += inv_h * ws.A0.transpose();
   right.topLeftCorner(n, n) -= inv_h * ws.W1;
