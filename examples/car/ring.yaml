@@ -16,7 +16,12 @@
 #     Fy = D sin(C atan(B a - E (B a - atan(B a)))),   D = mu N (1 + eps N / (2 Fz0)),
 # with the slips a_f = delta - (v + lf Omega)/u and a_r = -(v - lr Omega)/u, and each axle's force in its
 # friction ellipse Fx^2 + Fy^2 <= D^2 (exterior penalty; D is the formula's peak, so the limit is the
-# tyre's own). Longitudinal load transfer N_f = (m g lr - h Fx)/(lf + lr), N_r = m g - N_f; rear-wheel
+# tyre's own), and each slip below 0.95 of the formula's peak slip tan(tan(pi/(2 C)))/B (E = 1): past
+# the peak the force falls as the slip grows, and at it dFy/da = 0, so the steering loses its grip on
+# the front axle and the lap's continuation meets a fold there (measured, 1000 intervals: Melbourne and
+# Yas Marina stopped in 'tighten the penalties' with the front slip at the peak; a limit at the peak
+# itself stalled Austin). The limit costs 3 to 10 ms of lap time on the ten circuits, 0.9 % of the
+# front axle's peak force. Longitudinal load transfer N_f = (m g lr - h Fx)/(lf + lr), N_r = m g - N_f; rear-wheel
 # drive, braking split brake_front : 1 - brake_front; engine power u Fx <= P; |delta| <= 0.35 rad.
 # Controls: the steering rate and the rate of Fx (cosine-log barriers), as for the motorcycle; then the
 # controls are eliminated in closed form and every limit is a path constraint on the states.
@@ -64,6 +69,7 @@ constants:
   brake_front: 0.6
   u0: 30          # m/s on the start line   # open lap
   margin: 0.8
+  slip_max: 0.0844275   # rad, 0.95 tan(tan(pi/(2 C)))/B: below the formula's peak (0.08887 rad for B, C, E above)
   tyre_mf: 1      # 1: the magic formula; 0: linear tyres of the same slope at zero slip (continuation)
   w_time: 1
   w_track: 0
@@ -105,6 +111,8 @@ controls_bounds:
 constraints:
   adherence_front: {expr: (Fxf^2 + Fyf^2)/Df^2 - 1, penalty: exterior, epsilon: 1e-3, tolerance: 1e-2}
   adherence_rear: {expr: (Fxr^2 + Fyr^2)/Dr^2 - 1, penalty: exterior, epsilon: 1e-3, tolerance: 1e-2}
+  slip_front: {expr: af/slip_max, min: -1, max: 1, penalty: exterior, epsilon: 1e-3, tolerance: 1e-2}
+  slip_rear: {expr: ar/slip_max, min: -1, max: 1, penalty: exterior, epsilon: 1e-3, tolerance: 1e-2}
   engine: {expr: u*Fx/P - 1, penalty: exterior, epsilon: 1e-3, tolerance: 1e-2}
   steering: {expr: delta, min: -0.35, max: 0.35, penalty: exterior, epsilon: 1e-3, tolerance: 1e-2}
   road: {expr: n, min: margin - wR(s), max: wL(s) - margin, penalty: exterior, epsilon: 1e-2, tolerance: 0.01}
@@ -119,12 +127,12 @@ mesh: {intervals: 1500}
 continuation:   # open lap
   - name: leave the centre line   # open lap
     step: 0.5   # open lap
-    blend: {tyre_mf: [0, 0], w_time: [0, 1], w_track: [1e-2, 1e-6], adherence_front_tolerance: [1, 1], adherence_rear_tolerance: [1, 1], engine_tolerance: [1, 1], road_tolerance: [1, 1], jdelta_epsilon: [1e-2, 1e-2], jF_epsilon: [1e-2, 1e-2], adherence_front_smoothing: [2, 2], adherence_rear_smoothing: [2, 2], engine_smoothing: [2, 2], steering_smoothing: [2, 2], road_smoothing: [2, 2]}   # open lap
+    blend: {tyre_mf: [0, 0], w_time: [0, 1], w_track: [1e-2, 1e-6], adherence_front_tolerance: [1, 1], adherence_rear_tolerance: [1, 1], slip_front_tolerance: [1, 1], slip_rear_tolerance: [1, 1], engine_tolerance: [1, 1], road_tolerance: [1, 1], jdelta_epsilon: [1e-2, 1e-2], jF_epsilon: [1e-2, 1e-2], adherence_front_smoothing: [2, 2], adherence_rear_smoothing: [2, 2], slip_front_smoothing: [2, 2], slip_rear_smoothing: [2, 2], engine_smoothing: [2, 2], steering_smoothing: [2, 2], road_smoothing: [2, 2]}   # open lap
   - name: tighten to 0.1   # open lap
-    blend: {adherence_front_tolerance: [1, 0.1], adherence_rear_tolerance: [1, 0.1], engine_tolerance: [1, 0.1], road_tolerance: [1, 0.1], adherence_front_smoothing: [2, 2], adherence_rear_smoothing: [2, 2], engine_smoothing: [2, 2], steering_smoothing: [2, 2], road_smoothing: [2, 2]}   # open lap
+    blend: {adherence_front_tolerance: [1, 0.1], adherence_rear_tolerance: [1, 0.1], slip_front_tolerance: [1, 0.1], slip_rear_tolerance: [1, 0.1], engine_tolerance: [1, 0.1], road_tolerance: [1, 0.1], adherence_front_smoothing: [2, 2], adherence_rear_smoothing: [2, 2], slip_front_smoothing: [2, 2], slip_rear_smoothing: [2, 2], engine_smoothing: [2, 2], steering_smoothing: [2, 2], road_smoothing: [2, 2]}   # open lap
   - name: magic-formula tyres   # open lap
-    blend: {tyre_mf: [0, 1], adherence_front_smoothing: [2, 2], adherence_rear_smoothing: [2, 2], engine_smoothing: [2, 2], steering_smoothing: [2, 2], road_smoothing: [2, 2]}   # open lap
+    blend: {tyre_mf: [0, 1], adherence_front_smoothing: [2, 2], adherence_rear_smoothing: [2, 2], slip_front_smoothing: [2, 2], slip_rear_smoothing: [2, 2], engine_smoothing: [2, 2], steering_smoothing: [2, 2], road_smoothing: [2, 2]}   # open lap
   - name: sharpen the bends   # open lap
-    blend: {adherence_front_smoothing: [2, 0.05], adherence_rear_smoothing: [2, 0.05], engine_smoothing: [2, 0.05], steering_smoothing: [2, 0.05], road_smoothing: [2, 0.05]}   # open lap
+    blend: {adherence_front_smoothing: [2, 0.05], adherence_rear_smoothing: [2, 0.05], slip_front_smoothing: [2, 0.05], slip_rear_smoothing: [2, 0.05], engine_smoothing: [2, 0.05], steering_smoothing: [2, 0.05], road_smoothing: [2, 0.05]}   # open lap
   - name: tighten the penalties   # open lap
-    blend: {w_track: [1e-6, 0], adherence_front_tolerance: [0.1, 1e-2], adherence_rear_tolerance: [0.1, 1e-2], engine_tolerance: [0.1, 1e-2], road_tolerance: [0.1, 0.01], jdelta_epsilon: [1e-2, 1e-3], jF_epsilon: [1e-2, 1e-3]}   # open lap
+    blend: {w_track: [1e-6, 0], adherence_front_tolerance: [0.1, 1e-2], adherence_rear_tolerance: [0.1, 1e-2], slip_front_tolerance: [0.1, 1e-2], slip_rear_tolerance: [0.1, 1e-2], engine_tolerance: [0.1, 1e-2], road_tolerance: [0.1, 0.01], jdelta_epsilon: [1e-2, 1e-3], jF_epsilon: [1e-2, 1e-3]}   # open lap

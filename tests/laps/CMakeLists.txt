@@ -58,9 +58,9 @@ set_tests_properties(motorcycle_u_curve PROPERTIES LABELS "laps;slow" TIMEOUT 60
 # the open lap from the model's own start through the model's continuation, then the periodic lap from it,
 # both to the scaled residual 1e-10 and passing costate verify --direct; the car also faster with more grip and more power (each from the
 # model's own start) and not faster than the point mass of the same car data (its periodic lap).
-# Budgets of the open laps: 248 (car) and 192 (motorcycle) Newton iterations measured, 10 % spare.
+# Budgets of the open laps: 214 (car) and 192 (motorcycle) Newton iterations measured, 10 % spare.
 add_test(NAME laps_car COMMAND ${COSTATE_LAPS_PYTHON} ${laps_driver} vehicle ${laps_work} car/ring --mesh 1500
-  --faster mu=1.05 P=253000 --point-mass --budget 275 ${laps_cli})
+  --faster mu=1.05 P=253000 --point-mass --budget 235 ${laps_cli})
 add_test(NAME laps_motorcycle COMMAND ${COSTATE_LAPS_PYTHON} ${laps_driver} vehicle ${laps_work} motorcycle/ring --mesh 1500
   --budget 210 ${laps_cli})
 set_tests_properties(laps_car laps_motorcycle PROPERTIES FIXTURES_REQUIRED laps_ring LABELS "laps;slow" TIMEOUT 1800)
