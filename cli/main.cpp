@@ -54,7 +54,9 @@ solve options:
   --continuation-option NAME=VALUE
                            the step control: initial_step (0.2), min_step (1e-3), max_step (1),
                            growth_factor (1.5), reduction_factor (0.5), quick_iterations (5: a step
-                           solved in at most this many iterations grows), max_solves (1000),
+                           solved in at most this many iterations grows), slow_iterations (0: never;
+                           N: one solved in more than N shrinks, while shrinking makes the solves
+                           quicker), max_solves (1000),
                            path_tolerance (1e-4: newton's tolerance for every problem but the final
                            one, which is solved to --tol; 0: all to --tol); repeatable
   --verify KIND            after a converged solve, run costate verify --KIND OUTDIR (shooting or direct;

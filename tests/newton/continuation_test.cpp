@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -33,6 +34,8 @@ struct BasinTarget {
   double p = 0.0;
   double max_jump = 0.07;
   double max_p = 1e300;  // no solution above this
+  // Newton iterations of a successful solve, from the distance of the warm start to the solution.
+  std::function<int(double jump)> iterations = [](double) { return 3; };
   std::vector<double> solved_at;
 
   ContinuationCallbacks Callbacks() {
@@ -46,10 +49,10 @@ struct BasinTarget {
       return true;
     };
     callbacks.solve_from = [this](std::vector<double>* z) {
-      if (std::fabs((*z)[0] - p) <= max_jump + 1e-12 && p <= max_p) {
+      if (const double jump = std::fabs((*z)[0] - p); jump <= max_jump + 1e-12 && p <= max_p) {
         (*z)[0] = p;
         solved_at.push_back(p);
-        return SolveOutcome{true, 3, ""};
+        return SolveOutcome{true, iterations(jump), ""};
       }
       (*z)[0] = std::nan("");
       return SolveOutcome{false, 10, "outside the basin"};
@@ -144,6 +147,60 @@ TEST_CASE("the step starts at 0.2, halves on failure and grows by 1.5 after quic
   CHECK(phase.accepted_steps + phase.rejected_steps == summary.solves);
   CHECK(phase.newton_iterations == 3 * phase.accepted_steps + 10 * phase.rejected_steps);
   CHECK(summary.total_iterations == phase.newton_iterations);
+}
+
+// The accepted values of s, in order.
+std::vector<double> AcceptedS(const ContinuationSummary& summary) {
+  std::vector<double> s;
+  for (const costate::ContinuationStep& step : summary.steps)
+    if (step.converged) s.push_back(step.s);
+  return s;
+}
+
+TEST_CASE("a slow success halves the next step while halving makes the solves quicker", "[newton]") {
+  BasinTarget target;
+  target.max_jump = 1.0;
+  target.iterations = [](double jump) { return 3 + static_cast<int>(std::lround(100.0 * jump)); };
+  ContinuationOptions options;
+  options.slow_iterations = 12;
+  std::vector<double> z = {0.0};
+  ContinuationSummary summary =
+      costate::RunContinuation(options, {{"ramp", {{"p", 0.0, 1.0}}}}, target.Callbacks(), &z);
+  INFO(summary.FullReport());
+  REQUIRE(summary.Completed());
+  // 0.2 takes 23 iterations (slow: step 0.1), 0.3 takes 13 (still slow and quicker: 0.05), then 8
+  // each (neither quick nor slow: the step stays).
+  const std::vector<double> s = AcceptedS(summary);
+  const double expected[] = {0.0, 0.2, 0.3, 0.35, 0.4, 0.45};
+  REQUIRE(s.size() == 17);  // 0, 0.2, 0.3, then 0.35 to 1 by 0.05
+  for (int k = 0; k < 6; ++k) CHECK(s[k] == Approx(expected[k]).margin(1e-12));
+  CHECK(summary.steps[1].iterations == 23);
+  CHECK(summary.steps[2].iterations == 13);
+  CHECK(summary.steps[3].iterations == 8);
+}
+
+TEST_CASE("a slow success keeps the step when halving did not make the solve quicker", "[newton]") {
+  BasinTarget target;
+  target.max_jump = 1.0;
+  target.iterations = [](double) { return 20; };  // as slow at any step: halving again would creep
+  ContinuationOptions options;
+  options.slow_iterations = 12;
+  std::vector<double> z = {0.0};
+  ContinuationSummary summary =
+      costate::RunContinuation(options, {{"ramp", {{"p", 0.0, 1.0}}}}, target.Callbacks(), &z);
+  INFO(summary.FullReport());
+  REQUIRE(summary.Completed());
+  const std::vector<double> s = AcceptedS(summary);
+  const double expected[] = {0.0, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0};
+  REQUIRE(s.size() == 10);
+  for (int k = 0; k < 10; ++k) CHECK(s[k] == Approx(expected[k]).margin(1e-12));
+
+  // slow_iterations = 0 (the default): a slow success keeps the step from the start.
+  target.p = 0.0;
+  z = {0.0};
+  summary = costate::RunContinuation(ContinuationOptions(), {{"ramp", {{"p", 0.0, 1.0}}}}, target.Callbacks(), &z);
+  REQUIRE(summary.Completed());
+  CHECK(AcceptedS(summary).size() == 6);  // 0, 0.2, ..., 1
 }
 
 TEST_CASE("a phase's own first step replaces initial_step for that phase only", "[newton]") {
@@ -385,6 +442,11 @@ TEST_CASE("step-control options are set by name and refused with the reason", "[
   CHECK(options.initial_step == 0.5);  // unchanged by a refused value
   CHECK(options.quick_iterations == 8);
   CHECK(options.path_tolerance == 1e-4);
+  CHECK(options.slow_iterations == 0);
+  CHECK(options.Set("slow_iterations", 12, &why));
+  CHECK(options.slow_iterations == 12);
+  CHECK_FALSE(options.Set("slow_iterations", -1, &why));
+  CHECK(why == "ContinuationOptions::slow_iterations must be non-negative, got -1");
   CHECK(options.Set("path_tolerance", 0, &why));
   CHECK_FALSE(options.Set("path_tolerance", 1, &why));
   CHECK(why == "ContinuationOptions::path_tolerance must be in [0, 1), got 1");

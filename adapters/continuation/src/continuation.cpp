@@ -90,6 +90,7 @@ bool ContinuationOptions::Set(const std::string& name, double value, std::string
                                                 {"reduction_factor", &changed.reduction_factor},
                                                 {"path_tolerance", &changed.path_tolerance}};
   const std::map<std::string, int*> integers = {{"quick_iterations", &changed.quick_iterations},
+                                                {"slow_iterations", &changed.slow_iterations},
                                                 {"max_solves", &changed.max_solves}};
   if (auto it = reals.find(name); it != reals.end()) {
     *it->second = value;
@@ -125,6 +126,8 @@ bool ContinuationOptions::IsValid(std::string* why) const {
     out << "ContinuationOptions::reduction_factor must be in (0, 1), got " << reduction_factor;
   } else if (quick_iterations < 0) {
     out << "ContinuationOptions::quick_iterations must be non-negative, got " << quick_iterations;
+  } else if (slow_iterations < 0) {
+    out << "ContinuationOptions::slow_iterations must be non-negative, got " << slow_iterations;
   } else if (max_solves < 1) {
     out << "ContinuationOptions::max_solves must be at least 1, got " << max_solves;
   } else if (!(path_tolerance >= 0.0 && path_tolerance < 1.0)) {
@@ -334,6 +337,7 @@ ContinuationSummary RunContinuation(const ContinuationOptions& options, const st
     }
 
     double s = 0.0;
+    int slow_after_shrink = 0;  // iterations of the slow solve that last shortened the step (0: none since a quick one)
     double step = phase.initial_step > 0.0 ? std::clamp(phase.initial_step, options.min_step, options.max_step)
                                             : options.initial_step;
     while (s < 1.0) {
@@ -356,8 +360,17 @@ ContinuationSummary RunContinuation(const ContinuationOptions& options, const st
       if (solve(phase_index, s_try, actual_step)) {
         s = s_try;
         summary.phases.back().accepted_steps++;
-        if (summary.steps.back().iterations <= options.quick_iterations) {
+        const int iterations = summary.steps.back().iterations;
+        if (iterations <= options.quick_iterations) {
           step = std::min(options.max_step, step * options.growth_factor);
+          slow_after_shrink = 0;
+        } else if (options.slow_iterations > 0 && iterations > options.slow_iterations &&
+                   (slow_after_shrink == 0 || iterations < slow_after_shrink)) {
+          // A slow solve predicts a slow next one at the same step: shorten it, as long as the
+          // last shortening made the solves quicker (a phase whose solves cost the same at any
+          // step would otherwise creep to min_step).
+          step = std::max(actual_step * options.reduction_factor, phase.min_step > 0.0 ? phase.min_step : options.min_step);
+          slow_after_shrink = iterations;
         }
         continue;
       }

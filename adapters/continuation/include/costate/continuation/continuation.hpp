@@ -3,7 +3,8 @@
 // In each phase a set of named parameters (penalty epsilon and tolerance, a weight on time, a grip
 // factor) is blended from its start to its end value along s in [0, 1]. Each step is warm-started
 // from the last accepted solution. The step in s starts at 0.2, halves when the solve fails (the last
-// accepted Z and parameter values are restored), and grows by 1.5 after a quick success. A step below
+// accepted Z and parameter values are restored), and grows by 1.5 after a quick success (and, when
+// asked, halves after a slow one while halving makes the solves quicker). A step below
 // the minimum stops with a status naming the phase and the value of s reached.
 //
 // The driver is generic: it sees two callbacks, one setting a parameter by name and one solving from
@@ -67,6 +68,12 @@ struct ContinuationOptions {
   double reduction_factor = 0.5;  // after a failure
   // A success with at most this many Newton iterations counts as quick and grows the step.
   int quick_iterations = 5;
+  // A success with more than this many Newton iterations shortens the next step by
+  // reduction_factor, unless the last such shortening (since the last quick success) did not make
+  // the solve quicker; 0 (the default): a slow success keeps the step. 12 takes 14 % off the
+  // motorcycle's open laps but costs 25 to 40 % on the restarts of the periodic laps (method.md
+  // section 5).
+  int slow_iterations = 0;
   // Total number of solves (accepted or not) over all phases before stopping with kStepLimit.
   int max_solves = 1000;
   // Tolerance of the problems on the path (every one but the final problem, see
@@ -85,7 +92,7 @@ struct ContinuationOptions {
 
   bool IsValid(std::string* why) const;
   // Sets the step-control option `name` (initial_step, min_step, max_step, growth_factor,
-  // reduction_factor, quick_iterations, max_solves, path_tolerance); false with *why for an
+  // reduction_factor, quick_iterations, slow_iterations, max_solves, path_tolerance); false with *why for an
   // unknown name, a non-integer count or a value IsValid refuses (the options are then unchanged).
   bool Set(const std::string& name, double value, std::string* why);
 };
