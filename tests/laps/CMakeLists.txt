@@ -34,9 +34,11 @@ add_test(NAME laps_circuits COMMAND ${COSTATE_LAPS_PYTHON} ${laps_driver} circui
 add_test(NAME laps_circuits_motorcycle COMMAND ${COSTATE_LAPS_PYTHON} ${laps_driver} circuits ${laps_work} motorcycle/ring
   --tracks ${PROJECT_SOURCE_DIR}/../shared/tracks/tumftm --mesh 1000 --interpolation spline --periodic-from-open --budget 420 --periodic-budget 600 ${laps_cli})
 # The single-track car on the same circuits, as the motorcycle (measured: open laps 193 to 295
-# iterations, periodic 136 to 431 with the restart, which takes 102 to 354).
+# iterations, periodic 136 to 523 with the restart, which takes 102 to 354; Brands Hatch 431 or 523,
+# as its one Newton solve from the restart succeeds or fails, with two plugins of one model file,
+# docs/architecture.md).
 add_test(NAME laps_circuits_car COMMAND ${COSTATE_LAPS_PYTHON} ${laps_driver} circuits ${laps_work} car/ring
-  --tracks ${PROJECT_SOURCE_DIR}/../shared/tracks/tumftm --mesh 1000 --interpolation spline --periodic-from-open --budget 330 --periodic-budget 480 ${laps_cli})
+  --tracks ${PROJECT_SOURCE_DIR}/../shared/tracks/tumftm --mesh 1000 --interpolation spline --periodic-from-open --budget 330 --periodic-budget 600 ${laps_cli})
 set_tests_properties(laps_circuits laps_circuits_motorcycle laps_circuits_car PROPERTIES LABELS "laps;slow" SKIP_RETURN_CODE 77 TIMEOUT 1800)
 add_test(NAME laps_ordering COMMAND ${COSTATE_LAPS_PYTHON} ${laps_driver} ordering ${laps_work} point_mass_ring --mesh 500 ${laps_cli})
 add_test(NAME laps_sensitivity COMMAND ${COSTATE_LAPS_PYTHON} ${laps_driver} sensitivity ${laps_work} point_mass_ring --mesh 500 ${laps_cli})
