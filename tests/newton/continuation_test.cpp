@@ -150,22 +150,31 @@ TEST_CASE("the step starts at 0.2, halves on failure and grows by 1.5 after quic
 }
 
 // The accepted values of s, in order.
-std::vector<double> AcceptedS(const ContinuationSummary& summary) {
+static std::vector<double> AcceptedS(const ContinuationSummary& summary) {
   std::vector<double> s;
   for (const costate::ContinuationStep& step : summary.steps)
     if (step.converged) s.push_back(step.s);
   return s;
 }
 
+// One phase ramping p from 0 to 1 from z = 0, every solve succeeding in target.iterations(jump).
+static ContinuationSummary RampFromZero(BasinTarget* target, const ContinuationOptions& options) {
+  target->p = 0.0;
+  target->max_jump = 1.0;
+  std::vector<double> z = {0.0};
+  return costate::RunContinuation(options, {{"ramp", {{"p", 0.0, 1.0}}}}, target->Callbacks(), &z);
+}
+
+static ContinuationOptions WithSlowIterations(int slow) {
+  ContinuationOptions options;
+  options.slow_iterations = slow;
+  return options;
+}
+
 TEST_CASE("a slow success halves the next step while halving makes the solves quicker", "[newton]") {
   BasinTarget target;
-  target.max_jump = 1.0;
   target.iterations = [](double jump) { return 3 + static_cast<int>(std::lround(100.0 * jump)); };
-  ContinuationOptions options;
-  options.slow_iterations = 12;
-  std::vector<double> z = {0.0};
-  ContinuationSummary summary =
-      costate::RunContinuation(options, {{"ramp", {{"p", 0.0, 1.0}}}}, target.Callbacks(), &z);
+  const ContinuationSummary summary = RampFromZero(&target, WithSlowIterations(12));
   INFO(summary.FullReport());
   REQUIRE(summary.Completed());
   // 0.2 takes 23 iterations (slow: step 0.1), 0.3 takes 13 (still slow and quicker: 0.05), then 8
@@ -181,13 +190,8 @@ TEST_CASE("a slow success halves the next step while halving makes the solves qu
 
 TEST_CASE("a slow success keeps the step when halving did not make the solve quicker", "[newton]") {
   BasinTarget target;
-  target.max_jump = 1.0;
   target.iterations = [](double) { return 20; };  // as slow at any step: halving again would creep
-  ContinuationOptions options;
-  options.slow_iterations = 12;
-  std::vector<double> z = {0.0};
-  ContinuationSummary summary =
-      costate::RunContinuation(options, {{"ramp", {{"p", 0.0, 1.0}}}}, target.Callbacks(), &z);
+  ContinuationSummary summary = RampFromZero(&target, WithSlowIterations(12));
   INFO(summary.FullReport());
   REQUIRE(summary.Completed());
   const std::vector<double> s = AcceptedS(summary);
@@ -196,9 +200,7 @@ TEST_CASE("a slow success keeps the step when halving did not make the solve qui
   for (int k = 0; k < 10; ++k) CHECK(s[k] == Approx(expected[k]).margin(1e-12));
 
   // slow_iterations = 0 (the default): a slow success keeps the step from the start.
-  target.p = 0.0;
-  z = {0.0};
-  summary = costate::RunContinuation(ContinuationOptions(), {{"ramp", {{"p", 0.0, 1.0}}}}, target.Callbacks(), &z);
+  summary = RampFromZero(&target, ContinuationOptions());
   REQUIRE(summary.Completed());
   CHECK(AcceptedS(summary).size() == 6);  // 0, 0.2, ..., 1
 }
