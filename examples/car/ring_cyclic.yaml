@@ -26,9 +26,9 @@
 # friction ellipse Fx^2 + Fy^2 <= D^2 (exterior penalty; D is the formula's peak, so the limit is the
 # tyre's own), and each slip below 0.95 of the formula's peak slip tan(tan(pi/(2 C)))/B (E = 1): past
 # the peak the force falls as the slip grows, and at it dFy/da = 0, so the steering loses its grip on
-# the front axle and the lap's continuation meets a fold there (measured, 1000 intervals: Melbourne and
-# Yas Marina stopped in 'tighten the penalties' with the front slip at the peak; a limit at the peak
-# itself stalled Austin). The limit costs 3 to 10 ms of lap time on the ten circuits, 0.9 % of the
+# the front axle and the lap's continuation meets a fold there (measured, 1000 intervals: Melbourne
+# stopped in 'tighten the penalties' with front slips past the peak, Yas Marina at the end of
+# 'magic-formula tyres' with its front tyre at the peak; a limit at the peak itself stalled Austin). The limit costs 3 to 10 ms of lap time on the ten circuits, 0.9 % of the
 # front axle's peak force. Longitudinal load transfer N_f = (m g lr - h Fx)/(lf + lr), N_r = m g - N_f; rear-wheel
 # drive, braking split brake_front : 1 - brake_front; engine power u Fx <= P; |delta| <= 0.35 rad.
 # Controls: the steering rate and the rate of Fx (cosine-log barriers), as for the motorcycle; then the
