@@ -338,6 +338,7 @@ ContinuationSummary RunContinuation(const ContinuationOptions& options, const st
 
     double s = 0.0;
     int slow_after_shrink = 0;  // iterations of the slow solve that last shortened the step (0: none since a quick one)
+    const double min_step = phase.min_step > 0.0 ? phase.min_step : options.min_step;
     double step = phase.initial_step > 0.0 ? std::clamp(phase.initial_step, options.min_step, options.max_step)
                                             : options.initial_step;
     while (s < 1.0) {
@@ -369,14 +370,13 @@ ContinuationSummary RunContinuation(const ContinuationOptions& options, const st
           // A slow solve predicts a slow next one at the same step: shorten it, as long as the
           // last shortening made the solves quicker (a phase whose solves cost the same at any
           // step would otherwise creep to min_step).
-          step = std::max(actual_step * options.reduction_factor, phase.min_step > 0.0 ? phase.min_step : options.min_step);
+          step = std::max(actual_step * options.reduction_factor, min_step);
           slow_after_shrink = iterations;
         }
         continue;
       }
       summary.phases.back().rejected_steps++;
       step = actual_step * options.reduction_factor;
-      const double min_step = phase.min_step > 0.0 ? phase.min_step : options.min_step;
       if (step < min_step) {
         restore_parameters();
         *z = z_accepted;
